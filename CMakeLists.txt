@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.25)
+project(thinobs VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless the user asks otherwise: the tool is judged by its speed.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(THINOBS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(THINOBS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+include(cmake/Warnings.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d video)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# The library a robot links: data types, the data contract, rectification,
+# the sonar rule (and, later, the detector and its backends).
+add_library(thinobs STATIC
+  host/io/csv.cpp
+  host/io/pfm.cpp
+  host/io/sensor_yaml.cpp
+  host/io/sequence.cpp
+  host/io/results.cpp
+  host/rectify.cpp
+  host/sonar_alarm.cpp
+  host/error.cpp
+)
+target_include_directories(thinobs PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(thinobs PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json)
+thinobs_warnings(thinobs)
+
+# The tools around the detector: scene generator, evaluator, SGBM baseline.
+# A library of its own so that tests and benchmarks call the same code as the CLI.
+add_library(thinobs_tools STATIC
+  tools/synth/scene.cpp
+  tools/synth/scenes.cpp
+  tools/synth/texture.cpp
+  tools/synth/raycast.cpp
+  tools/synth/render.cpp
+  tools/synth/trajectory.cpp
+  tools/synth/sensors.cpp
+  tools/synth/sequence_writer.cpp
+  tools/eval/metrics.cpp
+  tools/eval/evaluate.cpp
+  tools/eval/report.cpp
+  tools/eval/plot.cpp
+  tools/baseline/sgbm.cpp
+  tools/import_middlebury.cpp
+)
+target_link_libraries(thinobs_tools PUBLIC thinobs Threads::Threads)
+thinobs_warnings(thinobs_tools)
+
+add_executable(thinobs_cli tools/main.cpp tools/demo.cpp)
+set_target_properties(thinobs_cli PROPERTIES OUTPUT_NAME thinobs)
+target_link_libraries(thinobs_cli PRIVATE thinobs_tools CLI11::CLI11)
+thinobs_warnings(thinobs_cli)
+
+if(THINOBS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(THINOBS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,60 @@
+#pragma once
+// CSV files of the data contract: '#' header lines, comma-separated numbers,
+// integer nanosecond timestamps in the first column. Errors name file:line.
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "host/error.hpp"
+#include "host/types.hpp"
+
+namespace thinobs::csv {
+
+struct Row {
+  int line = 0;  // 1-based line number in the file
+  std::vector<std::string> fields;
+};
+
+// Reads every data row (comments and blank lines skipped). Throws InputError
+// naming file:line when a row does not have `columns` fields (0 = any count).
+std::vector<Row> read(const std::filesystem::path& file, int columns);
+
+// Parse one field; throws InputError naming file:line and the column.
+std::int64_t to_int64(const Row& row, int column, const std::filesystem::path& file);
+double to_double(const Row& row, int column, const std::filesystem::path& file);  // accepts nan
+bool to_bool01(const Row& row, int column, const std::filesystem::path& file);
+
+// Keeps rows whose timestamp (column 0) strictly increases; each row that goes
+// back in time or repeats one is reported by file:line and dropped.
+std::vector<Row> in_time_order(std::vector<Row> rows, const std::filesystem::path& file, const Reporter& report);
+
+// Writes rows and flushes each, so that a run stopped midway leaves a valid file.
+class Writer {
+ public:
+  Writer(const std::filesystem::path& file, const std::string& header);
+  Writer& operator<<(const std::string& row);
+  static std::string number(double v);  // shortest round-trip form, "nan" for NaN
+
+ private:
+  std::filesystem::path file_;
+  std::ofstream out_;
+};
+
+// Readers for the contract's CSVs.
+std::vector<ImuSample> read_imu(const std::filesystem::path& file, const Reporter& report);
+std::vector<PoseSample> read_poses(const std::filesystem::path& file, const Reporter& report);  // odom0
+std::vector<GroundTruthState> read_ground_truth(const std::filesystem::path& file, const Reporter& report);
+std::vector<SonarReading> read_sonar(const std::filesystem::path& file, int count, const Reporter& report);
+std::vector<GroundTruthFrame> read_gt_frames(const std::filesystem::path& file, const Reporter& report);
+std::vector<ResultFrame> read_result_frames(const std::filesystem::path& file, const Reporter& report);
+
+struct ImageEntry {
+  Timestamp t = 0;
+  std::string filename;
+  int line = 0;
+};
+std::vector<ImageEntry> read_image_list(const std::filesystem::path& file, const Reporter& report);
+
+}  // namespace thinobs::csv

@@ -1,0 +1,80 @@
+#include "host/io/results.hpp"
+
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "host/io/pfm.hpp"
+
+namespace thinobs {
+namespace fs = std::filesystem;
+
+namespace {
+fs::path make_dirs(const fs::path& out) {
+  for (const char* sub : {"disparity", "sigma", "obstacle"}) fs::create_directories(out / sub);
+  return out;
+}
+}  // namespace
+
+ResultsWriter::ResultsWriter(const fs::path& out)
+    : out_(make_dirs(out)),
+      frames_(out / "frames.csv",
+              "#timestamp [ns],vision_alarm,sonar_alarm,alarm,n_edges,n_obstacle_edges,nearest_obstacle_m,ms") {}
+
+void ResultsWriter::write(const ResultFrame& f, const cv::Mat& disparity, const cv::Mat& sigma, const cv::Mat& obstacle,
+                          const cv::Mat& overlay) {
+  const ResultFiles files{out_};
+  pfm::write(files.disparity(f.t), disparity);
+  pfm::write(files.sigma(f.t), sigma);
+  cv::imwrite(files.obstacle(f.t).string(), obstacle);
+  if (!overlay.empty()) {
+    fs::create_directories(out_ / "overlay");
+    cv::imwrite(files.overlay(f.t).string(), overlay);
+  }
+  // The row goes last: a frame listed in frames.csv has all its files.
+  frames_ << (std::to_string(f.t) + "," + std::to_string(int(f.vision_alarm)) + "," + std::to_string(int(f.sonar_alarm)) +
+              "," + std::to_string(int(f.alarm)) + "," + std::to_string(f.n_edges) + "," +
+              std::to_string(f.n_obstacle_edges) + "," + csv::Writer::number(f.nearest_obstacle_m) + "," +
+              csv::Writer::number(f.ms));
+}
+
+void ResultsWriter::write_summary(const nlohmann::json& summary) const {
+  const fs::path tmp = out_ / "summary.json.tmp";
+  {
+    std::ofstream out(tmp);
+    out << summary.dump(2) << "\n";
+  }
+  fs::rename(tmp, out_ / "summary.json");  // never a half-written summary
+}
+
+cv::Mat draw_overlay(const cv::Mat& left_grey, const cv::Mat& disparity, const cv::Mat& obstacle,
+                     const ResultFrame& frame, double max_disparity) {
+  cv::Mat bgr;
+  cv::cvtColor(left_grey, bgr, cv::COLOR_GRAY2BGR);
+  bgr *= 0.6;  // dim the picture so the coloured pixels stand out
+  cv::Mat scaled(disparity.size(), CV_8U, cv::Scalar(0));
+  for (int y = 0; y < disparity.rows; ++y)
+    for (int x = 0; x < disparity.cols; ++x) {
+      const float d = disparity.at<float>(y, x);
+      if (std::isfinite(d)) scaled.at<uchar>(y, x) = cv::saturate_cast<uchar>(255.0 * d / max_disparity);
+    }
+  cv::Mat colour;
+  cv::applyColorMap(scaled, colour, cv::COLORMAP_JET);
+  for (int y = 0; y < disparity.rows; ++y)
+    for (int x = 0; x < disparity.cols; ++x) {
+      if (!obstacle.empty() && obstacle.at<uchar>(y, x)) bgr.at<cv::Vec3b>(y, x) = {255, 0, 255};
+      else if (std::isfinite(disparity.at<float>(y, x))) bgr.at<cv::Vec3b>(y, x) = colour.at<cv::Vec3b>(y, x);
+    }
+  const double s = std::max(0.4, left_grey.cols / 1280.0);
+  const auto text = [&](const std::string& t, int row, cv::Scalar c) {
+    cv::putText(bgr, t, {8, static_cast<int>((22 + 24 * row) * s)}, cv::FONT_HERSHEY_SIMPLEX, 0.6 * s, c, 2);
+  };
+  const cv::Scalar red(0, 0, 255), green(0, 200, 0);
+  text(std::string("ALARM ") + (frame.alarm ? "ON" : "off"), 0, frame.alarm ? red : green);
+  text(std::string("vision ") + (frame.vision_alarm ? "on" : "off") + "  sonar " + (frame.sonar_alarm ? "on" : "off") +
+           "  obstacle px " + std::to_string(frame.n_obstacle_edges),
+       1, cv::Scalar(255, 255, 255));
+  return bgr;
+}
+
+}  // namespace thinobs

@@ -1,0 +1,21 @@
+#pragma once
+// The YAML files of the data contract: EuRoC camera and IMU sensor.yaml,
+// sonar0/sensor.yaml and gt/volume.yaml. Readers throw InputError naming
+// file:line; writers produce what the readers (and EuRoC tools) accept.
+#include <filesystem>
+
+#include "host/types.hpp"
+
+namespace thinobs::yaml {
+
+PinholeCamera read_camera(const std::filesystem::path& file);
+ImuSensor read_imu(const std::filesystem::path& file);
+SonarRing read_sonar(const std::filesystem::path& file);
+Volume read_volume(const std::filesystem::path& file);
+
+void write_camera(const std::filesystem::path& file, const PinholeCamera& camera, const std::string& comment);
+void write_imu(const std::filesystem::path& file, const ImuSensor& imu);
+void write_sonar(const std::filesystem::path& file, const SonarRing& ring);
+void write_volume(const std::filesystem::path& file, const Volume& volume);
+
+}  // namespace thinobs::yaml

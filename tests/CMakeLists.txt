@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(thinobs_tests
+  test_csv.cpp
+  test_pfm.cpp
+  test_sensor_yaml.cpp
+  test_sequence.cpp
+  test_rectify.cpp
+  test_sonar_alarm.cpp
+  test_synth.cpp
+  test_eval.cpp
+  test_sgbm.cpp
+)
+target_link_libraries(thinobs_tests PRIVATE thinobs_tools GTest::gtest_main)
+target_compile_definitions(thinobs_tests PRIVATE THINOBS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+thinobs_warnings(thinobs_tests)
+# OpenCL programs are cached inside the build tree, never in the user's home.
+gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+
+add_test(NAME cli_help COMMAND thinobs_cli --help)
+add_test(NAME cli_synth_list COMMAND thinobs_cli synth --list)
+set_tests_properties(cli_synth_list PROPERTIES PASS_REGULAR_EXPRESSION "white_wall")

@@ -1,0 +1,195 @@
+// The `thinobs` command line: a thin shell over the library and the tools.
+#include <CLI/CLI.hpp>
+#include <fstream>
+#include <iostream>
+
+#include "host/error.hpp"
+#include "host/io/sensor_yaml.hpp"
+#include "host/io/sequence.hpp"
+#include "tools/baseline/sgbm.hpp"
+#include "tools/demo.hpp"
+#include "tools/eval/evaluate.hpp"
+#include "tools/import_middlebury.hpp"
+#include "tools/progress.hpp"
+#include "tools/synth/sequence_writer.hpp"
+
+namespace fs = std::filesystem;
+using namespace thinobs;
+
+namespace {
+
+std::pair<int, int> parse_size(const std::string& s) {
+  int w = 0, h = 0;
+  char x = 0;
+  std::istringstream in(s);
+  if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w < 16 || h < 16 || w > 8192 || h > 8192)
+    throw CLI::ValidationError("--size", "expected WxH, e.g. 640x480, got '" + s + "'");
+  return {w, h};
+}
+
+int synth_command(const std::string& scene, std::uint64_t seed, const std::string& out, const std::string& size, int frames,
+                  bool list, const std::string& set, const synth::SceneVariant& variant, bool blur, bool no_imu_noise) {
+  if (list) {
+    for (const auto& k : synth::scene_kinds()) std::cout << k.name << "\n";
+    return 0;
+  }
+  if (out.empty()) throw CLI::RequiredError("-o");
+  if (!set.empty()) {
+    if (set != "standard") throw CLI::ValidationError("--set", "the only set is 'standard'");
+    const auto entries = synth::standard_set();
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const auto& e = entries[i];
+      std::cerr << "[" << i + 1 << "/" << entries.size() << "] " << e.name << " (" << e.options.scene << ", "
+                << e.options.width << "x" << e.options.height << ")\n";
+      synth::write_sequence(e.options, fs::path(out) / e.name, cli::progress_line("  frames"));
+    }
+    return 0;
+  }
+  synth::SynthOptions o;
+  o.scene = scene;
+  o.seed = seed;
+  std::tie(o.width, o.height) = parse_size(size);
+  o.frames = frames;
+  o.variant = variant;
+  o.render.motion_blur = blur;
+  o.imu_noise = !no_imu_noise;
+  const int n = synth::write_sequence(o, out, cli::progress_line("synth " + scene));
+  std::cerr << "wrote " << n << " frames to " << out << "\n";
+  return 0;
+}
+
+int eval_command(const std::vector<std::string>& args, bool set, const std::string& json_file, const std::string& plot_file) {
+  if (args.size() != 2) throw CLI::ValidationError("eval", "expected SEQ RUN (or --set SEQS RUNS)");
+  std::vector<std::pair<std::string, nlohmann::json>> rows;
+  nlohmann::json out;
+  if (set) {
+    const eval::SetScore s = eval::evaluate_set(args[0], args[1]);
+    out = eval::to_json(s);
+    for (const auto& q : s.sequences) rows.emplace_back(q.name, out["sequences"][q.name]);
+    rows.emplace_back("SET (pooled)", out["set"]);
+  } else {
+    const eval::SequenceScore s = eval::evaluate_run(args[0], args[1]);
+    out = eval::to_json(s);
+    rows.emplace_back(s.name, out);
+  }
+  std::cout << eval::table(rows);
+  if (!json_file.empty()) std::ofstream(json_file) << out.dump(2) << "\n";
+  if (!plot_file.empty())
+    eval::plot(plot_file, {{fs::path(args[1]).filename().string(), set ? out["set"] : out}},
+               "thinobs eval: " + fs::path(args[1]).filename().string());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"thinobs: thin-obstacle detection for mobile robots (wires, cables, branches)"};
+  app.require_subcommand(1);
+
+  // synth
+  auto* synth_cmd = app.add_subcommand("synth", "render a sequence with exact ground truth (DATA.md)");
+  std::string scene = "cable", out, size = "640x480", set, contrast, texture;
+  std::uint64_t seed = 1;
+  int frames = 0;
+  bool list = false, blur = false, no_imu_noise = false;
+  double speed = 0, thickness = 0;
+  synth_cmd->add_option("--scene", scene, "scene kind (see --list)");
+  synth_cmd->add_option("--seed", seed, "random seed: the same seed gives the same sequence");
+  synth_cmd->add_option("-o,--out", out, "output folder");
+  synth_cmd->add_option("--size", size, "image size WxH (320x240, 640x480, 1280x720, ...)");
+  synth_cmd->add_option("--frames", frames, "number of frames at 20 Hz (default: the scene's)");
+  synth_cmd->add_flag("--list", list, "print the scene kinds, one a line");
+  synth_cmd->add_option("--set", set, "render a whole set into -o: 'standard'");
+  synth_cmd->add_option("--speed", speed, "forward speed [m/s] (default: from the seed, 0.2-0.8)");
+  synth_cmd->add_option("--thickness-mm", thickness, "thickness of the thin obstacles [mm] (default: 2-15 from the seed)");
+  synth_cmd->add_option("--contrast", contrast, "obstacle against background: dark, light or low");
+  synth_cmd->add_option("--texture", texture, "an image file to paper the walls with");
+  synth_cmd->add_flag("--motion-blur", blur, "blur by the motion during a 12 ms exposure");
+  synth_cmd->add_flag("--no-imu-noise", no_imu_noise, "an ideal IMU (no noise, no bias)");
+
+  // eval
+  auto* eval_cmd = app.add_subcommand("eval", "score a run against a sequence's ground truth (EVAL.md)");
+  std::vector<std::string> eval_args;
+  bool eval_set = false;
+  std::string json_file, plot_file;
+  eval_cmd->add_option("paths", eval_args, "SEQ RUN, or with --set: SEQS RUNS (folders of same-named folders)")->required();
+  eval_cmd->add_flag("--set", eval_set, "score every sequence of a folder and pool them");
+  eval_cmd->add_option("--json", json_file, "write the scores as JSON (EVAL.md section 7)");
+  eval_cmd->add_option("--plot", plot_file, "draw the PR and completeness curves into a PNG");
+
+  // sgbm
+  auto* sgbm_cmd = app.add_subcommand("sgbm", "run the OpenCV StereoSGBM baseline on a sequence");
+  std::string sgbm_seq, sgbm_out, sgbm_mode = "sgbm", volume_file;
+  bool overlay = false;
+  sgbm_cmd->add_option("SEQ", sgbm_seq, "sequence folder")->required();
+  sgbm_cmd->add_option("-o,--out", sgbm_out, "results folder")->required();
+  sgbm_cmd->add_option("--sgbm-mode", sgbm_mode, "sgbm (the paper's MODE_SGBM) or 3way (MODE_SGBM_3WAY, faster)")
+      ->check(CLI::IsMember({"sgbm", "3way"}));
+  sgbm_cmd->add_flag("--overlay", overlay, "write overlay pictures");
+  sgbm_cmd->add_option("--volume", volume_file, "volume S (volume.yaml); default: the sequence's gt/volume.yaml");
+
+  // import-middlebury
+  auto* mb_cmd = app.add_subcommand("import-middlebury", "make a one-frame sequence of a Middlebury stereo pair");
+  std::string mb_dir, mb_out;
+  MiddleburyImport mb;
+  mb_cmd->add_option("DIR", mb_dir, "folder with *L.*, *R.* and *GT.png")->required();
+  mb_cmd->add_option("-o,--out", mb_out, "sequence folder to write")->required();
+  mb_cmd->add_option("--focal", mb.focal_px, "focal length [px]");
+  mb_cmd->add_option("--baseline", mb.baseline_m, "baseline [m]");
+
+  // demo
+  auto* demo_cmd = app.add_subcommand("demo", "render a short scene, run the baseline on it, score it, draw pictures");
+  std::string demo_out = "thinobs-demo";
+  demo_cmd->add_option("-o,--out", demo_out, "output folder");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    if (*synth_cmd) {
+      synth::SceneVariant v;
+      if (speed > 0) v.speed = speed;
+      if (thickness > 0) v.thickness_mm = thickness;
+      if (!contrast.empty()) {
+        if (contrast == "dark") v.contrast = synth::Contrast::dark;
+        else if (contrast == "light") v.contrast = synth::Contrast::light;
+        else if (contrast == "low") v.contrast = synth::Contrast::low;
+        else throw CLI::ValidationError("--contrast", "expected dark, light or low");
+      }
+      v.texture_file = texture;
+      return synth_command(scene, seed, out, size, frames, list, set, v, blur, no_imu_noise);
+    }
+    if (*eval_cmd) return eval_command(eval_args, eval_set, json_file, plot_file);
+    if (*sgbm_cmd) {
+      const Sequence seq = Sequence::open(sgbm_seq);
+      baseline::SgbmOptions o;
+      o.three_way = sgbm_mode == "3way";
+      o.overlay = overlay;
+      if (!volume_file.empty()) o.volume = yaml::read_volume(volume_file);
+      const int n = baseline::run_sgbm(seq, sgbm_out, o, cli::progress_line("sgbm"));
+      std::cerr << "wrote " << n << " frames to " << sgbm_out << "\n";
+      return 0;
+    }
+    if (*mb_cmd) {
+      MiddleburyImport found = find_middlebury(mb_dir);
+      found.focal_px = mb.focal_px;
+      found.baseline_m = mb.baseline_m;
+      import_middlebury(found, mb_out);
+      std::cerr << "wrote a one-frame sequence to " << mb_out << "\n";
+      return 0;
+    }
+    if (*demo_cmd) return cli::run_demo(demo_out);
+  } catch (const CLI::Error& e) {
+    return app.exit(e);
+  } catch (const InputError& e) {
+    std::cerr << "thinobs: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "thinobs: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,46 @@
+#pragma once
+// The scene kinds of the generator: a ground robot driving down a corridor
+// towards thin obstacles (or none). Each kind is randomised by the seed.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "host/types.hpp"
+#include "tools/synth/scene.hpp"
+#include "tools/synth/trajectory.hpp"
+
+namespace thinobs::synth {
+
+enum class Contrast { dark, light, low };
+
+// What a user may pin instead of leaving it to the seed.
+struct SceneVariant {
+  std::optional<double> speed;         // m/s
+  std::optional<double> thickness_mm;  // of the thin obstacles
+  std::optional<Contrast> contrast;
+  std::string texture_file;            // an image to paper the corridor walls with
+};
+
+struct SceneSpec {
+  Scene scene;
+  TrajectoryParams motion;
+  int frames = 60;               // at 20 Hz, unless the user asks for another count
+  std::string description;       // one line for people
+  Eigen::Isometry3d T_body_cam;  // of the left camera (the generator's rig)
+};
+
+struct SceneKind {
+  std::string name, summary;
+};
+const std::vector<SceneKind>& scene_kinds();
+
+// Throws std::invalid_argument for an unknown kind.
+SceneSpec make_scene(const std::string& kind, std::uint64_t seed, const SceneVariant& variant);
+
+// The obstacle volume S the generator writes into gt/volume.yaml, for a
+// camera `camera_height` above the floor: 0.6 m wide, from 3 cm above the floor
+// to 0.75 m, from 0.25 m to 1.5 m ahead.
+Volume default_volume(double camera_height = 0.30);
+
+}  // namespace thinobs::synth

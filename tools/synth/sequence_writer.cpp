@@ -1,0 +1,234 @@
+#include "tools/synth/sequence_writer.hpp"
+
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+
+#include "host/io/csv.hpp"
+#include "host/io/pfm.hpp"
+#include "host/io/sensor_yaml.hpp"
+
+namespace thinobs::synth {
+namespace fs = std::filesystem;
+using Eigen::Vector3d;
+
+namespace {
+
+constexpr Timestamp kStartTime = 1'000'000'000'000'000'000;  // ns of trajectory time 0
+constexpr double kFrameRate = 20.0;
+
+// Box-Muller from two counter-based uniforms: the same noise on any thread count.
+double gaussian(std::uint64_t seed, std::uint64_t index) {
+  const double u1 = std::max(1e-12, hash01(seed, index, 1)), u2 = hash01(seed, index, 2);
+  return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
+}
+
+std::string pose_row(const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond q(T.linear());
+  const Vector3d p = T.translation();
+  std::string s;
+  for (double v : {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()}) s += "," + csv::Writer::number(v);
+  return s;
+}
+
+std::string vec_row(const Vector3d& v) {
+  return "," + csv::Writer::number(v.x()) + "," + csv::Writer::number(v.y()) + "," + csv::Writer::number(v.z());
+}
+
+// Points along every thin obstacle's centre line, 5 mm apart, in the world frame.
+std::vector<Vector3d> thin_points(const Scene& scene) {
+  std::vector<Vector3d> pts;
+  for (const auto& o : scene.objects) {
+    if (o.role != Role::thin || o.kind != Object::Kind::cylinder) continue;
+    const Vector3d a = o.cylinder.p0, b = o.cylinder.p1;
+    const int n = std::max(1, static_cast<int>((b - a).norm() / 0.005));
+    for (int i = 0; i <= n; ++i) pts.push_back(a + (b - a) * (double(i) / n));
+  }
+  return pts;
+}
+
+}  // namespace
+
+cv::Mat1b expose(const cv::Mat1f& radiance, double gain, double noise_sigma, std::uint64_t seed) {
+  cv::Mat1b out(radiance.size());
+  for (int y = 0; y < radiance.rows; ++y)
+    for (int x = 0; x < radiance.cols; ++x) {
+      const double v = radiance(y, x) * gain;
+      const double sigma = std::sqrt(noise_sigma * noise_sigma + 0.01 * v);  // read + shot noise
+      out(y, x) = cv::saturate_cast<uchar>(std::lround(v + sigma * gaussian(seed, std::uint64_t(y) * radiance.cols + x)));
+    }
+  return out;
+}
+
+FrameTruth frame_truth(const ViewRender& left, const Scene& scene, const CameraRig& rig,
+                       const Eigen::Isometry3d& T_world_cam, const Volume& volume, Timestamp t) {
+  FrameTruth ft;
+  ft.row.t = t;
+  ft.disparity.create(left.depth.size());
+  ft.obstacle.create(left.depth.size());
+  double nearest_thin = 1e30, nearest_any = 1e30;
+  for (int y = 0; y < left.depth.rows; ++y)
+    for (int x = 0; x < left.depth.cols; ++x) {
+      const float z = left.depth(y, x);
+      const auto role = static_cast<Role>(left.role(y, x));
+      const bool thin = left.thin_coverage(y, x) >= kMaskCoverage;
+      ft.obstacle(y, x) = thin ? 255 : 0;
+      ft.disparity(y, x) = z > 0 ? static_cast<float>(rig.baseline * rig.f / z) : 0.0f;
+      if (z <= 0 || role == Role::floor || role == Role::none) continue;
+      const Vector3d p((x - rig.cx) * z / rig.f, (y - rig.cy) * z / rig.f, z);
+      const double dist = p.norm();
+      nearest_any = std::min(nearest_any, dist);
+      if (volume.contains(p)) ft.row.anything_in_volume = true;
+      if (thin) {
+        nearest_thin = std::min(nearest_thin, dist);
+        if (volume.contains(p)) ft.row.obstacle_in_volume = true;
+      }
+    }
+  // An obstacle inside S counts even where the camera cannot see it (too close, too low).
+  const Eigen::Isometry3d T_cam_world = T_world_cam.inverse();
+  for (const Vector3d& w : thin_points(scene))
+    if (volume.contains(T_cam_world * w)) ft.row.obstacle_in_volume = true;
+  ft.row.anything_in_volume = ft.row.anything_in_volume || ft.row.obstacle_in_volume;
+  ft.row.nearest_obstacle_m = nearest_thin < 1e29 ? nearest_thin : kNaN;
+  ft.row.nearest_anything_m = nearest_any < 1e29 ? nearest_any : kNaN;
+  return ft;
+}
+
+int write_sequence(const SynthOptions& opt, const fs::path& out, const Progress& progress) {
+  SceneSpec spec = make_scene(opt.scene, opt.seed, opt.variant);
+  const int frames = opt.frames > 0 ? opt.frames : spec.frames;
+  spec.motion.duration_s = (frames - 1) / kFrameRate;
+  const Trajectory path(spec.motion);
+  const CameraRig rig = CameraRig::ground_robot(opt.width, opt.height);
+  const Volume volume = default_volume(rig.T_body_left.translation().z());
+  const double t_end = spec.motion.duration_s;
+
+  const fs::path mav = out / "mav0";
+  for (const char* d : {"cam0/data", "cam1/data", "imu0", "odom0", "sonar0", "state_groundtruth_estimate0"})
+    fs::create_directories(mav / d);
+  for (const char* d : {"disparity", "obstacle"}) fs::create_directories(out / "gt" / d);
+
+  // Calibration: an ideal, already rectified pair.
+  for (int c = 0; c < 2; ++c) {
+    PinholeCamera cam;
+    cam.width = rig.width, cam.height = rig.height;
+    cam.fu = cam.fv = rig.f, cam.cu = rig.cx, cam.cv = rig.cy;
+    cam.rate_hz = kFrameRate;
+    cam.T_BS = c == 0 ? rig.T_body_left : rig.T_body_right();
+    yaml::write_camera(mav / (c == 0 ? "cam0" : "cam1") / "sensor.yaml", cam,
+                       std::string("thinobs synthetic ") + (c == 0 ? "left" : "right") + " camera");
+  }
+  yaml::write_volume(out / "gt" / "volume.yaml", volume);
+
+  // Inertial, odometry, sonar and ground-truth streams.
+  ImuNoise imu_noise;
+  imu_noise.enabled = opt.imu_noise;
+  yaml::write_imu(mav / "imu0" / "sensor.yaml", imu_noise.sensor);
+  std::vector<GroundTruthState> truth;
+  {
+    csv::Writer imu(mav / "imu0" / "data.csv",
+                    "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],"
+                    "a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]");
+    for (const auto& s : simulate_imu(path, imu_noise, t_end, kStartTime, opt.seed * 31 + 1, &truth))
+      imu << std::to_string(s.t) + vec_row(s.gyro) + vec_row(s.accel);
+  }
+  {
+    csv::Writer gt(mav / "state_groundtruth_estimate0" / "data.csv",
+                   "#timestamp,p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z [],"
+                   "v_RS_R_x [m s^-1],v_RS_R_y [m s^-1],v_RS_R_z [m s^-1],b_w_RS_S_x [rad s^-1],b_w_RS_S_y [rad s^-1],"
+                   "b_w_RS_S_z [rad s^-1],b_a_RS_S_x [m s^-2],b_a_RS_S_y [m s^-2],b_a_RS_S_z [m s^-2]");
+    for (const auto& s : truth)
+      gt << std::to_string(s.t) + pose_row(s.T_world_body) + vec_row(s.velocity) + vec_row(s.gyro_bias) +
+                vec_row(s.accel_bias);
+  }
+  {
+    csv::Writer odom(mav / "odom0" / "data.csv", "#timestamp [ns],p_x [m],p_y [m],p_z [m],q_w,q_x,q_y,q_z");
+    for (const auto& p : simulate_odometry(path, 50.0, t_end, kStartTime, opt.seed * 31 + 2))
+      odom << std::to_string(p.t) + pose_row(p.T);
+  }
+  {
+    const SonarRing ring = default_sonar_ring();
+    yaml::write_sonar(mav / "sonar0" / "sensor.yaml", ring);
+    std::string header = "#timestamp [ns]";
+    for (int i = 0; i < ring.count(); ++i) header += ",r_" + std::to_string(i) + " [m]";
+    csv::Writer sonar(mav / "sonar0" / "data.csv", header);
+    // From half a second before the first frame, so that it has a full window of readings.
+    for (const auto& r : simulate_sonar(spec.scene, path, ring, -0.5, t_end, kStartTime, opt.seed * 31 + 3)) {
+      std::string row = std::to_string(r.t);
+      for (double v : r.range_m) row += "," + csv::Writer::number(v);
+      sonar << row;
+    }
+  }
+
+  // Frames.
+  csv::Writer cam0(mav / "cam0" / "data.csv", "#timestamp [ns],filename");
+  csv::Writer cam1(mav / "cam1" / "data.csv", "#timestamp [ns],filename");
+  csv::Writer gt_frames(out / "gt" / "frames.csv",
+                        "#timestamp [ns],obstacle_in_volume,nearest_obstacle_m,anything_in_volume,nearest_anything_m");
+  const auto left_pose = [&](double t) { return path.T_world_body(t) * rig.T_body_left; };
+  const auto right_pose = [&](double t) { return path.T_world_body(t) * rig.T_body_right(); };
+  for (int i = 0; i < frames; ++i) {
+    const double t = i / kFrameRate;
+    const Timestamp ts = to_timestamp(kStartTime, t);
+    const std::string name = std::to_string(ts) + ".png";
+    const ViewRender left = render_view(spec.scene, rig, left_pose, t, opt.render, true);
+    const ViewRender right = render_view(spec.scene, rig, right_pose, t, opt.render, false);
+    const std::uint64_t noise_seed = opt.seed * 1000003 + static_cast<std::uint64_t>(i) * 2;
+    cv::imwrite((mav / "cam0" / "data" / name).string(), expose(left.radiance, 1.0, opt.noise_sigma, noise_seed));
+    cv::imwrite((mav / "cam1" / "data" / name).string(),
+                expose(right.radiance, opt.right_gain, opt.noise_sigma, noise_seed + 1));
+    const FrameTruth ft = frame_truth(left, spec.scene, rig, left_pose(t), volume, ts);
+    pfm::write(out / "gt" / "disparity" / (std::to_string(ts) + ".pfm"), ft.disparity);
+    cv::imwrite((out / "gt" / "obstacle" / name).string(), ft.obstacle);
+    cam0 << std::to_string(ts) + "," + name;
+    cam1 << std::to_string(ts) + "," + name;
+    gt_frames << std::to_string(ts) + "," + std::to_string(int(ft.row.obstacle_in_volume)) + "," +
+                     csv::Writer::number(ft.row.nearest_obstacle_m) + "," + std::to_string(int(ft.row.anything_in_volume)) +
+                     "," + csv::Writer::number(ft.row.nearest_anything_m);
+    if (progress) progress(i + 1, frames);
+  }
+  return frames;
+}
+
+std::vector<StandardEntry> standard_set() {
+  struct Row {
+    const char* name;
+    const char* scene;
+    std::uint64_t seed;
+    int w, h;
+    double speed, thickness_mm;
+    Contrast contrast;
+    bool blur;
+  };
+  // Every kind; dark, light and low-contrast obstacles from 2 to 15 mm; slow and fast; two at 1280x720.
+  const Row rows[] = {
+      {"cable_dark", "cable", 11, 640, 480, 0.5, 6, Contrast::dark, false},
+      {"cable_low_contrast", "cable", 12, 640, 480, 0.35, 3, Contrast::low, false},
+      {"catenary_light", "catenary", 13, 640, 480, 0.6, 8, Contrast::light, false},
+      {"pole_dark", "pole", 14, 640, 480, 0.45, 12, Contrast::dark, false},
+      {"pole_thin_low", "pole", 15, 640, 480, 0.3, 2, Contrast::low, false},
+      {"branch_dark", "branch", 16, 640, 480, 0.4, 10, Contrast::dark, false},
+      {"floor_cord_light", "floor_cord", 17, 640, 480, 0.3, 9, Contrast::light, false},
+      {"multi_wire_clutter", "multi_wire", 18, 640, 480, 0.5, 4, Contrast::dark, false},
+      {"corridor_empty", "corridor", 19, 640, 480, 0.6, 5, Contrast::dark, false},
+      {"white_wall", "white_wall", 20, 640, 480, 0.4, 5, Contrast::dark, false},
+      {"catenary_fast_blur", "catenary", 21, 640, 480, 0.8, 5, Contrast::dark, true},
+      {"corridor_empty_b", "corridor", 22, 640, 480, 0.3, 5, Contrast::dark, false},
+      {"cable_hd", "cable", 23, 1280, 720, 0.5, 3, Contrast::light, false},
+      {"branch_hd_low", "branch", 24, 1280, 720, 0.45, 6, Contrast::low, false},
+  };
+  std::vector<StandardEntry> out;
+  for (const Row& r : rows) {
+    SynthOptions o;
+    o.scene = r.scene;
+    o.seed = r.seed;
+    o.width = r.w, o.height = r.h;
+    o.variant.speed = r.speed;
+    o.variant.thickness_mm = r.thickness_mm;
+    o.variant.contrast = r.contrast;
+    o.render.motion_blur = r.blur;
+    out.push_back({r.name, o});
+  }
+  return out;
+}
+
+}  // namespace thinobs::synth
