@@ -15,9 +15,11 @@ add_executable(thinobs_tests
 target_link_libraries(thinobs_tests PRIVATE thinobs_tools GTest::gtest_main)
 target_compile_definitions(thinobs_tests PRIVATE THINOBS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 thinobs_warnings(thinobs_tests)
-# OpenCL programs are cached inside the build tree, never in the user's home.
+# OpenCL programs and the generated test sequences are kept inside the build
+# tree, never in the user's home or /tmp.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp ${CMAKE_BINARY_DIR}/pocl-cache)
 gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+  PROPERTIES ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;TEST_TMPDIR=${CMAKE_BINARY_DIR}/test-tmp/")
 
 add_test(NAME cli_help COMMAND thinobs_cli --help)
 add_test(NAME cli_synth_list COMMAND thinobs_cli synth --list)

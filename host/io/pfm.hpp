@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <opencv2/core.hpp>
 
+#include "host/error.hpp"
+
 namespace thinobs::pfm {
 
 // CV_32FC1 for "Pf", CV_32FC3 for "PF", top row first. Throws InputError naming the file.

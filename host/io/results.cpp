@@ -65,7 +65,7 @@ cv::Mat draw_overlay(const cv::Mat& left_grey, const cv::Mat& disparity, const c
       if (!obstacle.empty() && obstacle.at<uchar>(y, x)) bgr.at<cv::Vec3b>(y, x) = {255, 0, 255};
       else if (std::isfinite(disparity.at<float>(y, x))) bgr.at<cv::Vec3b>(y, x) = colour.at<cv::Vec3b>(y, x);
     }
-  const double s = std::max(0.4, left_grey.cols / 1280.0);
+  const double s = std::max(0.8, left_grey.cols / 800.0);
   const auto text = [&](const std::string& t, int row, cv::Scalar c) {
     cv::putText(bgr, t, {8, static_cast<int>((22 + 24 * row) * s)}, cv::FONT_HERSHEY_SIMPLEX, 0.6 * s, c, 2);
   };

@@ -38,7 +38,7 @@ struct ResultFiles {
 };
 
 // A picture for people: the left image, reconstructed pixels coloured by
-// disparity (near = red, far = blue), obstacle pixels white-ringed, the alarms written on it.
+// disparity (near = red, far = blue), obstacle pixels magenta, the alarms written on it.
 cv::Mat draw_overlay(const cv::Mat& left_grey, const cv::Mat& disparity, const cv::Mat& obstacle,
                      const ResultFrame& frame, double max_disparity);
 

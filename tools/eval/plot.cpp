@@ -40,19 +40,19 @@ void draw_axes(cv::Mat& img, const Axes& ax, const std::string& title, const std
     cv::putText(img, b, ax.at(x, ax.y0) + cv::Point(-8, 18), cv::FONT_HERSHEY_SIMPLEX, 0.4, black, 1, cv::LINE_AA);
   }
   cv::rectangle(img, ax.box, black, 1);
-  cv::putText(img, title, {ax.box.x, ax.box.y - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.55, black, 1, cv::LINE_AA);
+  cv::putText(img, title, {ax.box.x, ax.box.y - 30}, cv::FONT_HERSHEY_SIMPLEX, 0.55, black, 1, cv::LINE_AA);
   cv::putText(img, xlabel, {ax.box.x + ax.box.width / 2 - 40, ax.box.y + ax.box.height + 40}, cv::FONT_HERSHEY_SIMPLEX,
               0.45, black, 1, cv::LINE_AA);
-  cv::putText(img, ylabel, {ax.box.x - 40, ax.box.y - 30 + 0}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
+  cv::putText(img, ylabel, {ax.box.x - 60, ax.box.y - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
 }
 
 }  // namespace
 
 void plot(const std::filesystem::path& png, const std::vector<std::pair<std::string, nlohmann::json>>& curves,
           const std::string& title) {
-  cv::Mat img(460, 1000, CV_8UC3, cv::Scalar(255, 255, 255));
-  const Axes pr{{70, 60, 380, 320}, 0, 1, 0, 1, false};
-  const Axes comp{{560, 60, 380, 320}, 0.5, 10, 0, 1, true};
+  cv::Mat img(480, 1000, CV_8UC3, cv::Scalar(255, 255, 255));
+  const Axes pr{{70, 80, 380, 320}, 0, 1, 0, 1, false};
+  const Axes comp{{560, 80, 380, 320}, 0.5, 10, 0, 1, true};
   draw_axes(img, pr, "precision / recall (tau0 = 2 px, tau1 swept)", "recall", "precision", {0, 0.2, 0.4, 0.6, 0.8, 1.0});
   draw_axes(img, comp, "completeness", "disparity error tau [px]", "share of GT edges", {0.5, 1, 2, 3, 5, 10});
   cv::putText(img, title, {70, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
@@ -82,8 +82,8 @@ void plot(const std::filesystem::path& png, const std::vector<std::pair<std::str
       std::snprintf(b, sizeof b, "  AUCPR %.3f", j["aucpr"].get<double>());
       label += b;
     }
-    cv::rectangle(img, cv::Rect(70 + 300 * k, 425, 14, 14), colour, cv::FILLED);
-    cv::putText(img, label, {90 + 300 * k, 437}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::rectangle(img, cv::Rect(70 + 300 * k, 448, 14, 14), colour, cv::FILLED);
+    cv::putText(img, label, {90 + 300 * k, 460}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     ++k;
   }
   if (!cv::imwrite(png.string(), img)) throw InputError::at(png, 0, "cannot write plot");

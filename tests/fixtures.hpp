@@ -1,0 +1,64 @@
+#pragma once
+// Shared test inputs: the data shipped in tests/data, and small generated
+// sequences rendered once per build of the tests.
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <string>
+
+#include "tools/synth/sequence_writer.hpp"
+
+namespace thinobs::test {
+
+inline std::filesystem::path data_dir() { return THINOBS_TEST_DATA; }
+
+// A fresh empty folder under the test's temporary directory.
+inline std::filesystem::path scratch(const std::string& name) {
+  const auto p = std::filesystem::path(::testing::TempDir()) / ("thinobs_" + name);
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+// A generated sequence, rendered once and kept on disk for every test process
+// of this build of the test binary (ctest runs each test in its own process).
+inline std::filesystem::path generated(const std::string& scene, int frames, int width = 320, int height = 240,
+                                       std::uint64_t seed = 5, bool imu_noise = true) {
+  namespace fs = std::filesystem;
+  const auto built = fs::last_write_time("/proc/self/exe").time_since_epoch().count();
+  const fs::path cache = fs::path(::testing::TempDir()) / ("thinobs_sequences_" + std::to_string(built));
+  const std::string key = scene + "_" + std::to_string(frames) + "_" + std::to_string(width) + "x" +
+                          std::to_string(height) + "_" + std::to_string(seed) + (imu_noise ? "" : "_ideal");
+  const fs::path dir = cache / key;
+  if (fs::exists(dir)) return dir;
+  // Render beside, then rename: a process never sees a half-written sequence.
+  const fs::path tmp = cache / (key + ".tmp" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  synth::SynthOptions o;
+  o.scene = scene;
+  o.seed = seed;
+  o.width = width;
+  o.height = height;
+  o.frames = frames;
+  o.imu_noise = imu_noise;
+  synth::write_sequence(o, tmp);
+  std::error_code ec;
+  fs::rename(tmp, dir, ec);
+  if (ec) fs::remove_all(tmp);  // another process was first; its copy is the same
+  return dir;
+}
+
+// Copies a folder tree (for tests that break a copy of a sequence).
+inline std::filesystem::path copy_of(const std::filesystem::path& src, const std::string& name) {
+  const auto dst = scratch(name);
+  std::filesystem::copy(src, dst, std::filesystem::copy_options::recursive);
+  return dst;
+}
+
+inline void write_file(const std::filesystem::path& p, const std::string& text) {
+  std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+}
+
+}  // namespace thinobs::test
