@@ -1,5 +1,6 @@
 #include "tools/synth/sequence_writer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
@@ -166,16 +167,20 @@ int write_sequence(const SynthOptions& opt, const fs::path& out, const Progress&
                         "#timestamp [ns],obstacle_in_volume,nearest_obstacle_m,anything_in_volume,nearest_anything_m");
   const auto left_pose = [&](double t) { return path.T_world_body(t) * rig.T_body_left; };
   const auto right_pose = [&](double t) { return path.T_world_body(t) * rig.T_body_right(); };
+  double gain = 1;
   for (int i = 0; i < frames; ++i) {
     const double t = i / kFrameRate;
     const Timestamp ts = to_timestamp(kStartTime, t);
     const std::string name = std::to_string(ts) + ".png";
     const ViewRender left = render_view(spec.scene, rig, left_pose, t, opt.render, true);
     const ViewRender right = render_view(spec.scene, rig, right_pose, t, opt.render, false);
+    // Auto-exposure, set once on the first frame as a camera would lock it:
+    // the mean grey level lands near 110.
+    if (i == 0) gain = std::clamp(110.0 / std::max(1.0, cv::mean(left.radiance)[0]), 0.7, 3.0);
     const std::uint64_t noise_seed = opt.seed * 1000003 + static_cast<std::uint64_t>(i) * 2;
-    cv::imwrite((mav / "cam0" / "data" / name).string(), expose(left.radiance, 1.0, opt.noise_sigma, noise_seed));
+    cv::imwrite((mav / "cam0" / "data" / name).string(), expose(left.radiance, gain, opt.noise_sigma, noise_seed));
     cv::imwrite((mav / "cam1" / "data" / name).string(),
-                expose(right.radiance, opt.right_gain, opt.noise_sigma, noise_seed + 1));
+                expose(right.radiance, gain * opt.right_gain, opt.noise_sigma, noise_seed + 1));
     const FrameTruth ft = frame_truth(left, spec.scene, rig, left_pose(t), volume, ts);
     pfm::write(out / "gt" / "disparity" / (std::to_string(ts) + ".pfm"), ft.disparity);
     cv::imwrite((out / "gt" / "obstacle" / name).string(), ft.obstacle);
