@@ -67,6 +67,20 @@ TEST(Eval, PixelAtExactlyTau0IsNotNearTheObstacle) {
   EXPECT_GT(acc.covered[completeness_taus().size() - 1], 0u);
 }
 
+TEST(Eval, CompletenessCountsEdgePixelsWithinTwoPixelsOfAGoodPrediction) {
+  FrameInput in = wire_frame();
+  in.disparity(3, 5) = 20.5f;  // above the wire: (5,4) at 1 px, (4,4), (6,4) at 1.41, (5,5) at 2; (3,4) is at 2.24
+  Accumulator acc;
+  score_frame(in, geometry(), kVolume, acc);
+  const auto& taus = completeness_taus();
+  ASSERT_EQ(taus[0], 0.5);
+  EXPECT_EQ(acc.covered[0], 0u) << "error 0.5 is not < 0.5";
+  EXPECT_EQ(acc.covered[1], 4u);
+  EXPECT_EQ(acc.edge_pixels, 32u);
+  const auto j = to_json(acc, {}, false);
+  EXPECT_DOUBLE_EQ(j["completeness"]["1"].get<double>(), 4.0 / 32);
+}
+
 TEST(Eval, EmptyPredictionScoresNothingAndSaysSo) {
   FrameInput in = wire_frame();
   Accumulator acc;

@@ -40,6 +40,22 @@ double warp_error(const cv::Mat1b& left, const cv::Mat1b& right, const cv::Mat1f
   return n > 1000 ? sum / n : 1e9;
 }
 
+synth::Scene without_thin(synth::Scene scene) {
+  auto& o = scene.objects;
+  o.erase(std::remove_if(o.begin(), o.end(), [](const synth::Object& x) { return x.role == synth::Role::thin; }), o.end());
+  return scene;
+}
+
+// A cable scene with a pinned thickness and a dark cable, two seconds long.
+synth::SceneSpec dark_cable(std::uint64_t seed, double thickness_mm) {
+  synth::SceneVariant v;
+  v.thickness_mm = thickness_mm;
+  v.contrast = synth::Contrast::dark;
+  synth::SceneSpec spec = synth::make_scene("cable", seed, v);
+  spec.motion.duration_s = 2;
+  return spec;
+}
+
 synth::ViewRender render(const synth::Scene& scene, const synth::Trajectory& path, const synth::CameraRig& rig, double t) {
   return synth::render_view(scene, rig, [&](double s) { return path.T_world_body(s) * rig.T_body_left; }, t, {}, true);
 }
@@ -60,19 +76,11 @@ TEST(Synth, RightViewWarpedByTheDisparityReproducesTheLeft) {
 }
 
 TEST(Synth, ObstacleMaskLiesOnTheRenderedWire) {
-  synth::SceneVariant v;
-  v.thickness_mm = 8;
-  v.contrast = synth::Contrast::dark;
-  synth::SceneSpec spec = synth::make_scene("cable", 9, v);
-  spec.motion.duration_s = 2;
+  const synth::SceneSpec spec = dark_cable(9, 8);
   const synth::Trajectory path(spec.motion);
   const auto rig = synth::CameraRig::ground_robot(320, 240);
   const auto with = render(spec.scene, path, rig, 1.5);
-  synth::Scene bare = spec.scene;
-  bare.objects.erase(std::remove_if(bare.objects.begin(), bare.objects.end(),
-                                    [](const synth::Object& o) { return o.role == synth::Role::thin; }),
-                     bare.objects.end());
-  const auto without = render(bare, path, rig, 1.5);
+  const auto without = render(without_thin(spec.scene), path, rig, 1.5);
   const cv::Mat1b mask = with.thin_coverage >= synth::kMaskCoverage;
   ASSERT_GT(cv::countNonZero(mask), 100);
   int changed = 0;
@@ -92,11 +100,7 @@ TEST(Synth, ObstacleMaskLiesOnTheRenderedWire) {
 }
 
 TEST(Synth, SubPixelWireShowsAsAFaintLine) {
-  synth::SceneVariant v;
-  v.thickness_mm = 2;
-  v.contrast = synth::Contrast::dark;
-  synth::SceneSpec spec = synth::make_scene("cable", 4, v);
-  spec.motion.duration_s = 2;
+  const synth::SceneSpec spec = dark_cable(4, 2);
   const synth::Trajectory path(spec.motion);
   const auto rig = synth::CameraRig::ground_robot(320, 240);
   const auto far = render(spec.scene, path, rig, 0.0);  // 2 mm at about 2 m: a quarter of a pixel
@@ -104,11 +108,7 @@ TEST(Synth, SubPixelWireShowsAsAFaintLine) {
   cv::minMaxLoc(far.thin_coverage, nullptr, &max_cov);
   EXPECT_GT(max_cov, 0.05);
   EXPECT_LT(max_cov, 0.5) << "thinner than a pixel";
-  synth::Scene bare = spec.scene;
-  bare.objects.erase(std::remove_if(bare.objects.begin(), bare.objects.end(),
-                                    [](const synth::Object& o) { return o.role == synth::Role::thin; }),
-                     bare.objects.end());
-  const auto without = render(bare, path, rig, 0.0);
+  const auto without = render(without_thin(spec.scene), path, rig, 0.0);
   int darker = 0, covered = 0;
   for (int y = 0; y < far.radiance.rows; ++y)
     for (int x = 0; x < far.radiance.cols; ++x)
@@ -184,10 +184,7 @@ TEST(Synth, SonarsDoNotSeeThinObstacles) {
   synth::SceneSpec spec = synth::make_scene("pole", 2, {});
   const synth::Trajectory path(spec.motion);
   const SonarRing ring = synth::default_sonar_ring();
-  synth::Scene walls_only = spec.scene;
-  walls_only.objects.erase(std::remove_if(walls_only.objects.begin(), walls_only.objects.end(),
-                                          [](const synth::Object& o) { return o.role == synth::Role::thin; }),
-                           walls_only.objects.end());
+  const synth::Scene walls_only = without_thin(spec.scene);
   const Eigen::Isometry3d T = path.T_world_body(1.0);
   for (int i = 0; i < ring.count(); ++i) {
     const double a = synth::sonar_range(spec.scene, T, ring, i), b = synth::sonar_range(walls_only, T, ring, i);

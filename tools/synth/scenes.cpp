@@ -107,6 +107,14 @@ struct Builder {
   }
 
   double obstacle_x() { return cam_end_x + uniform(0.5, 0.7); }
+
+  // The common start of an obstacle scene: 1.8 m of approach down a corridor
+  // whose end wall is 4-7 m beyond the last frame; returns where the obstacle stands.
+  double approach() {
+    motion(1.8);
+    corridor(uniform(4, 7));
+    return obstacle_x();
+  }
   double obstacle_height() { return kCameraHeight + uniform(-0.15, 0.17); }
 };
 
@@ -123,9 +131,7 @@ const std::map<std::string, Build>& builders() {
   static const std::map<std::string, Build> m = {
       {"cable",
        [](Builder& b) {
-         b.motion(1.8);
-         b.corridor(b.uniform(4, 7));
-         const double x = b.obstacle_x(), h = b.obstacle_height(), tilt = b.uniform(-0.06, 0.06);
+         const double x = b.approach(), h = b.obstacle_height(), tilt = b.uniform(-0.06, 0.06);
          b.spec.scene.add_cylinder({Vector3d(x, -b.width / 2, h - tilt), Vector3d(x, b.width / 2, h + tilt), b.radius()},
                                    b.obstacle_texture());
          b.side_boxes(4, 0, x + 3);
@@ -133,9 +139,7 @@ const std::map<std::string, Build>& builders() {
        }},
       {"catenary",
        [](Builder& b) {
-         b.motion(1.8);
-         b.corridor(b.uniform(4, 7));
-         const double x = b.obstacle_x(), sag = b.uniform(0.12, 0.3), low = b.obstacle_height();
+         const double x = b.approach(), sag = b.uniform(0.12, 0.3), low = b.obstacle_height();
          const Vector3d a(x + b.uniform(-0.2, 0.2), -b.width / 2, low + sag), c(x + b.uniform(-0.2, 0.2), b.width / 2, low + sag);
          std::vector<Vector3d> pts;
          for (int i = 0; i <= 32; ++i) pts.push_back(catenary_point(a, c, sag, i / 32.0));
@@ -145,18 +149,14 @@ const std::map<std::string, Build>& builders() {
        }},
       {"pole",
        [](Builder& b) {
-         b.motion(1.8);
-         b.corridor(b.uniform(4, 7));
-         const double x = b.obstacle_x(), y = b.uniform(-0.15, 0.15);
+         const double x = b.approach(), y = b.uniform(-0.15, 0.15);
          b.spec.scene.add_cylinder({Vector3d(x, y, 0), Vector3d(x, y, kCeiling), b.radius()}, b.obstacle_texture());
          b.side_boxes(4, 0, x + 3);
          b.spec.description = "a thin vertical pole in the robot's path";
        }},
       {"branch",
        [](Builder& b) {
-         b.motion(1.8);
-         b.corridor(b.uniform(4, 7));
-         const double x = b.obstacle_x();
+         const double x = b.approach();
          const Texture t = b.obstacle_texture();
          const double r = b.radius();
          // A limb reaching in from one wall, with twigs that fork off it.
@@ -181,9 +181,7 @@ const std::map<std::string, Build>& builders() {
        }},
       {"floor_cord",
        [](Builder& b) {
-         b.motion(1.8);
-         b.corridor(b.uniform(4, 7));
-         const double x = b.obstacle_x(), r = b.radius();
+         const double x = b.approach(), r = b.radius();
          // A power cord: on the floor from the right wall, then up to a desk on the left.
          const Vector3d desk_half(0.35, 0.3, 0.38);
          const Vector3d desk_centre(x + 0.25, b.width / 2 - desk_half.y(), desk_half.z());
