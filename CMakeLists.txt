@@ -15,6 +15,9 @@ option(THINOBS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(THINOBS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 include(cmake/Warnings.cmake)
+# No fused multiply-add contraction: the backends must round alike, so that
+# float decisions (which pixel a search visits) agree bit for bit.
+add_compile_options(-ffp-contract=off)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d video)
@@ -24,7 +27,7 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 # The library a robot links: data types, the data contract, rectification,
-# the sonar rule (and, later, the detector and its backends).
+# the sonar rule, the data-parallel stages (ref/ so far) and, later, the detector.
 add_library(thinobs STATIC
   host/io/csv.cpp
   host/io/pfm.cpp
@@ -34,6 +37,11 @@ add_library(thinobs STATIC
   host/rectify.cpp
   host/sonar_alarm.cpp
   host/error.cpp
+  host/stages.cpp
+  ref/edges.cpp
+  ref/distance.cpp
+  ref/search.cpp
+  ref/backend.cpp
 )
 target_include_directories(thinobs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(thinobs PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json)

@@ -11,6 +11,9 @@ add_executable(thinobs_tests
   test_synth.cpp
   test_eval.cpp
   test_sgbm.cpp
+  test_ref_edges.cpp
+  test_ref_distance.cpp
+  test_ref_search.cpp
 )
 target_link_libraries(thinobs_tests PRIVATE thinobs_tools GTest::gtest_main)
 target_compile_definitions(thinobs_tests PRIVATE THINOBS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

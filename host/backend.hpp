@@ -1,0 +1,27 @@
+#pragma once
+// The one interface of the data-parallel stages. Three implementations:
+// ref/ (scalar C++, the meaning of each stage), simd/ (xsimd) and kernels/
+// (OpenCL C). Outputs are filled in place so that a backend can reuse its
+// buffers from frame to frame.
+#include <memory>
+#include <string>
+
+#include "host/stages.hpp"
+
+namespace thinobs {
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::string name() const = 0;
+
+  virtual void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) = 0;
+  virtual void distance(const EdgeMap& edges, DistanceField& out) = 0;
+  virtual void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
+                      std::vector<SearchResult>& out) = 0;
+};
+
+// "ref" (more to come: "simd", "opencl"). Throws std::invalid_argument for an unknown name.
+std::unique_ptr<Backend> make_backend(const std::string& name);
+
+}  // namespace thinobs

@@ -1,0 +1,80 @@
+#pragma once
+// The data-parallel stages' parameters and data, defined once and shared by
+// the three backends (ref/ scalar, simd/ xsimd, kernels/ OpenCL C):
+//   1 edges:    Gaussian scale space, DoG zero crossings, hysteresis linking
+//   2 distance: exact Euclidean distance transform with the nearest edge
+//   3 search:   edges along segments of the other view (epipolar or stereo)
+//
+// Arithmetic is fixed-point wherever a decision is taken (blur, DoG, gradient,
+// thresholds, distances), so that every backend takes the same decisions
+// bit for bit; only the real-valued search statistics carry a tolerance.
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace thinobs {
+
+// --- 1. edges --------------------------------------------------------------
+
+struct EdgeParams {
+  double sigma0 = 1.7818;       // px: the finer Gaussian (REBVO's figure)
+  double sigma_ratio = 1.2599;  // the coarser Gaussian's sigma over sigma0
+  double high_threshold = 8.0;  // gradient magnitude of a strong edge [grey levels / px]
+  double low_threshold = 4.0;   // of a weak edge, kept when 8-connected to a strong one
+};
+
+// The integer form of EdgeParams that every backend computes with; made once
+// on the host (edge_plan) so that no backend rounds differently.
+struct EdgePlan {
+  static constexpr int kBlurBits = 4;  // blurred image in 1/16 grey levels
+  static constexpr int kTapBits = 8;   // kernel taps sum to 256
+  std::vector<int> taps0, taps1;       // odd-length symmetric Gaussian kernels
+  std::int32_t high_sq = 0, low_sq = 0;  // squared thresholds in gradient units
+  // Gradient units: central difference of the 1/16-level blur, i.e. 32 per grey level per px.
+  static constexpr double kGradientScale = 2 << kBlurBits;
+};
+EdgePlan edge_plan(const EdgeParams& p);
+
+struct EdgePixel {
+  int x = 0, y = 0;
+  float gx = 0, gy = 0;  // gradient of the finer blur [grey levels / px]
+  float magnitude = 0;
+};
+
+struct EdgeMap {
+  cv::Mat1b mask;                // 255 on an edge (after hysteresis), 0 elsewhere
+  cv::Mat1i index;               // index into `edges` on an edge, -1 elsewhere
+  std::vector<EdgePixel> edges;  // in raster order (y, then x)
+  int strong = 0;                // how many of them passed the high threshold
+};
+
+// --- 2. distance -----------------------------------------------------------
+
+struct DistanceField {
+  cv::Mat1i squared;  // squared Euclidean distance to the nearest edge pixel (INT32_MAX with no edge)
+  cv::Mat1i nearest;  // index (into EdgeMap::edges) of that edge, -1 with no edge
+};
+
+// --- 3. search -------------------------------------------------------------
+
+struct SearchParams {
+  double max_angle_deg = 45;   // gradient directions within this angle
+  double max_magnitude_ratio = 2;  // |g_candidate| / |g_query| within [1/r, r]
+};
+
+// A segment of the other view to look for the query edge on:
+// points p(t) = origin + t * direction, t in [t_min, t_max], sampled at unit steps.
+struct SearchRequest {
+  float origin_x = 0, origin_y = 0;
+  float dir_x = 1, dir_y = 0;  // unit length
+  float t_min = 0, t_max = 0;
+  float gx = 0, gy = 0;        // the query edge's gradient, as it should look in the other view
+};
+
+struct SearchResult {
+  int count = 0;       // candidates that passed every check
+  float mean_t = 0;    // their mean position along the segment
+  float variance = 0;  // the variance of their positions (the matching uncertainty), px^2
+};
+
+}  // namespace thinobs

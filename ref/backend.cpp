@@ -1,0 +1,31 @@
+// The reference backend: the stages of ref/ behind the Backend interface.
+#include <stdexcept>
+
+#include "host/backend.hpp"
+#include "ref/distance.hpp"
+#include "ref/edges.hpp"
+#include "ref/search.hpp"
+
+namespace thinobs {
+
+namespace {
+
+class RefBackend final : public Backend {
+ public:
+  std::string name() const override { return "ref"; }
+  void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) override { ref::edges(grey, plan, out); }
+  void distance(const EdgeMap& edges, DistanceField& out) override { ref::distance(edges, out); }
+  void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
+              std::vector<SearchResult>& out) override {
+    ref::search(target, requests, params, out);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> make_backend(const std::string& name) {
+  if (name == "ref") return std::make_unique<RefBackend>();
+  throw std::invalid_argument("unknown backend '" + name + "' (available: ref)");
+}
+
+}  // namespace thinobs

@@ -1,0 +1,106 @@
+#include "ref/edges.hpp"
+
+#include <cstdlib>
+#include <deque>
+
+namespace thinobs::ref {
+
+namespace {
+int clamp(int v, int lo, int hi) { return v < lo ? lo : (v > hi ? hi : v); }
+}  // namespace
+
+cv::Mat1w blur(const cv::Mat1b& grey, const std::vector<int>& taps) {
+  const int W = grey.cols, H = grey.rows, r = static_cast<int>(taps.size()) / 2;
+  // Rows first: at most 255 * 256, exact in 32 bits.
+  cv::Mat1i rows(H, W);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      int sum = 0;
+      for (int k = -r; k <= r; ++k) sum += taps[k + r] * grey(y, clamp(x + k, 0, W - 1));
+      rows(y, x) = sum;
+    }
+  // Then columns: at most 255 * 256 * 256, scaled by 2^16; keep 4 fractional bits.
+  const int shift = 2 * EdgePlan::kTapBits - EdgePlan::kBlurBits;
+  cv::Mat1w out(H, W);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      int sum = 0;
+      for (int k = -r; k <= r; ++k) sum += taps[k + r] * rows(clamp(y + k, 0, H - 1), x);
+      out(y, x) = static_cast<unsigned short>((sum + (1 << (shift - 1))) >> shift);
+    }
+  return out;
+}
+
+void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) {
+  const int W = grey.cols, H = grey.rows;
+  const cv::Mat1w b0 = blur(grey, plan.taps0), b1 = blur(grey, plan.taps1);
+  cv::Mat1i dog(H, W);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) dog(y, x) = int(b1(y, x)) - int(b0(y, x));
+
+  // 0 = nothing, 1 = weak candidate, 2 = strong.
+  cv::Mat1b level(H, W, uchar(0));
+  cv::Mat1i gx(H, W), gy(H, W);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      // A zero crossing lies between two 4-neighbours of opposite DoG sign (zero
+      // counts as positive); of the pair, the pixel nearer to zero takes it, the
+      // left or upper one on a tie.
+      const int d = dog(y, x);
+      bool crossing = false;
+      const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
+      for (int k = 0; k < 4 && !crossing; ++k) {
+        if (nx[k] < 0 || ny[k] < 0 || nx[k] >= W || ny[k] >= H) continue;
+        const int e = dog(ny[k], nx[k]);
+        if ((d >= 0) == (e >= 0)) continue;
+        const bool first = k == 1 || k == 3;  // this pixel is the left / upper one of the pair
+        crossing = std::abs(d) < std::abs(e) || (std::abs(d) == std::abs(e) && first);
+      }
+      gx(y, x) = int(b0(y, clamp(x + 1, 0, W - 1))) - int(b0(y, clamp(x - 1, 0, W - 1)));
+      gy(y, x) = int(b0(clamp(y + 1, 0, H - 1), x)) - int(b0(clamp(y - 1, 0, H - 1), x));
+      if (!crossing) continue;
+      const std::int32_t m2 = gx(y, x) * gx(y, x) + gy(y, x) * gy(y, x);
+      level(y, x) = m2 >= plan.high_sq ? 2 : (m2 >= plan.low_sq ? 1 : 0);
+    }
+
+  // Hysteresis: weak candidates 8-connected to a strong one, through candidates, are kept.
+  out.mask.create(H, W);
+  out.mask.setTo(0);
+  std::deque<cv::Point> todo;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x)
+      if (level(y, x) == 2) {
+        out.mask(y, x) = 255;
+        todo.emplace_back(x, y);
+      }
+  out.strong = static_cast<int>(todo.size());
+  while (!todo.empty()) {
+    const cv::Point p = todo.front();
+    todo.pop_front();
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = p.x + dx, y = p.y + dy;
+        if (x < 0 || y < 0 || x >= W || y >= H || out.mask(y, x) || level(y, x) == 0) continue;
+        out.mask(y, x) = 255;
+        todo.emplace_back(x, y);
+      }
+  }
+
+  out.index.create(H, W);
+  out.index.setTo(-1);
+  out.edges.clear();
+  const float scale = static_cast<float>(EdgePlan::kGradientScale);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      if (!out.mask(y, x)) continue;
+      out.index(y, x) = static_cast<int>(out.edges.size());
+      EdgePixel e;
+      e.x = x, e.y = y;
+      e.gx = gx(y, x) / scale;
+      e.gy = gy(y, x) / scale;
+      e.magnitude = std::sqrt(e.gx * e.gx + e.gy * e.gy);
+      out.edges.push_back(e);
+    }
+}
+
+}  // namespace thinobs::ref

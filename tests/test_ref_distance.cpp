@@ -1,0 +1,73 @@
+// Stage "distance" of the reference backend against hand answers and brute force.
+#include <gtest/gtest.h>
+
+#include <climits>
+#include <random>
+
+#include "host/backend.hpp"
+
+using namespace thinobs;
+
+namespace {
+
+EdgeMap edge_map(const cv::Mat1b& mask) {
+  EdgeMap e;
+  e.mask = mask;
+  e.index = cv::Mat1i(mask.size(), -1);
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x)
+      if (mask(y, x)) {
+        e.index(y, x) = static_cast<int>(e.edges.size());
+        e.edges.push_back({x, y, 1, 0, 1});
+      }
+  return e;
+}
+
+}  // namespace
+
+TEST(RefDistance, OneEdgeGivesSquaredDistancesToIt) {
+  cv::Mat1b m(7, 9, uchar(0));
+  m(3, 2) = 255;
+  DistanceField d;
+  make_backend("ref")->distance(edge_map(m), d);
+  for (int y = 0; y < 7; ++y)
+    for (int x = 0; x < 9; ++x) {
+      EXPECT_EQ(d.squared(y, x), (x - 2) * (x - 2) + (y - 3) * (y - 3));
+      EXPECT_EQ(d.nearest(y, x), 0);
+    }
+}
+
+TEST(RefDistance, NoEdgeAndTinyImages) {
+  DistanceField d;
+  make_backend("ref")->distance(edge_map(cv::Mat1b(3, 7, uchar(0))), d);
+  EXPECT_EQ(d.squared(1, 1), INT_MAX);
+  EXPECT_EQ(d.nearest(2, 6), -1);
+  cv::Mat1b one(1, 1, uchar(255));
+  make_backend("ref")->distance(edge_map(one), d);
+  EXPECT_EQ(d.squared(0, 0), 0);
+  EXPECT_EQ(d.nearest(0, 0), 0);
+}
+
+TEST(RefDistance, EqualsBruteForceOnRandomMaps) {
+  std::mt19937 rng(3);
+  for (const cv::Size s : {cv::Size(7, 3), cv::Size(33, 17), cv::Size(64, 80)}) {
+    for (const double density : {0.002, 0.05, 0.3}) {
+      cv::Mat1b m(s, uchar(0));
+      std::bernoulli_distribution on(density);
+      for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) m(y, x) = on(rng) ? 255 : 0;
+      m(s.height / 2, s.width / 3) = 255;
+      const EdgeMap e = edge_map(m);
+      DistanceField d;
+      make_backend("ref")->distance(e, d);
+      for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+          int best = INT_MAX;
+          for (const auto& q : e.edges) best = std::min(best, (q.x - x) * (q.x - x) + (q.y - y) * (q.y - y));
+          ASSERT_EQ(d.squared(y, x), best) << s << " at " << x << "," << y;
+          const auto& n = e.edges.at(d.nearest(y, x));
+          ASSERT_EQ((n.x - x) * (n.x - x) + (n.y - y) * (n.y - y), best) << "the nearest index is a nearest edge";
+        }
+    }
+  }
+}

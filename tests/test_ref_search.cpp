@@ -1,0 +1,89 @@
+// Stage "search" of the reference backend on constructed edge maps.
+#include <gtest/gtest.h>
+
+#include "host/backend.hpp"
+#include "ref/search.hpp"
+
+using namespace thinobs;
+
+namespace {
+
+// Vertical edge lines at the given columns, gradient (gx, 0).
+EdgeMap lines(int w, int h, const std::vector<std::pair<int, float>>& columns_gx) {
+  EdgeMap e;
+  e.mask = cv::Mat1b(h, w, uchar(0));
+  e.index = cv::Mat1i(h, w, -1);
+  for (int y = 0; y < h; ++y)
+    for (const auto& [x, gx] : columns_gx) {
+      e.mask(y, x) = 255;
+      e.index(y, x) = static_cast<int>(e.edges.size());
+      e.edges.push_back({x, y, gx, 0, std::abs(gx)});
+    }
+  return e;
+}
+
+SearchRequest along_row(float y, float x_from, float x_to, float gx) {
+  SearchRequest r;
+  r.origin_x = 0, r.origin_y = y;
+  r.dir_x = 1, r.dir_y = 0;
+  r.t_min = x_from, r.t_max = x_to;
+  r.gx = gx, r.gy = 0;
+  return r;
+}
+
+std::vector<SearchResult> run(const EdgeMap& e, const std::vector<SearchRequest>& rs, SearchParams p = {}) {
+  std::vector<SearchResult> out;
+  make_backend("ref")->search(e, rs, p, out);
+  return out;
+}
+
+}  // namespace
+
+TEST(RefSearch, OneCandidateGivesItsPositionAndNoSpread) {
+  const auto r = run(lines(30, 5, {{10, 20.0f}}), {along_row(2, 0, 29, 20.0f)});
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].count, 1);
+  EXPECT_FLOAT_EQ(r[0].mean_t, 10);
+  EXPECT_FLOAT_EQ(r[0].variance, 0);
+}
+
+TEST(RefSearch, TwoCandidatesGiveMeanAndVariance) {
+  const auto r = run(lines(30, 5, {{10, 20.0f}, {14, 25.0f}}), {along_row(2, 0, 29, 20.0f)});
+  EXPECT_EQ(r[0].count, 2);
+  EXPECT_FLOAT_EQ(r[0].mean_t, 12);
+  EXPECT_FLOAT_EQ(r[0].variance, 4);  // positions 10 and 14: (2^2 + 2^2) / 2
+}
+
+TEST(RefSearch, ChecksRejectWrongDirectionAndMagnitude) {
+  const EdgeMap e = lines(40, 5, {{5, -20.0f}, {10, 20.0f}, {15, 50.0f}, {20, 9.0f}, {25, 39.0f}});
+  // Query gradient 20: 5 is reversed, 15 is 2.5x, 20 is under half, 25 is within 2x.
+  const auto r = run(e, {along_row(1, 0, 39, 20.0f)});
+  EXPECT_EQ(r[0].count, 2);
+  EXPECT_FLOAT_EQ(r[0].mean_t, 17.5f);
+  SearchParams loose;
+  loose.max_magnitude_ratio = 3;
+  EXPECT_EQ(run(e, {along_row(1, 0, 39, 20.0f)}, loose)[0].count, 4);
+}
+
+TEST(RefSearch, AngleCheckAt45Degrees) {
+  EdgeMap e = lines(30, 5, {{10, 20.0f}});
+  SearchRequest q = along_row(2, 0, 29, 10.0f);
+  q.gy = 9.9f;  // just under 45 degrees off
+  EXPECT_EQ(run(e, {q})[0].count, 1);
+  q.gy = 10.5f;  // just over
+  EXPECT_EQ(run(e, {q})[0].count, 0);
+}
+
+TEST(RefSearch, RangeAndImageBoundsLimitTheSegment) {
+  const EdgeMap e = lines(30, 5, {{10, 20.0f}, {20, 20.0f}});
+  EXPECT_EQ(run(e, {along_row(2, 12, 25, 20.0f)})[0].count, 1);
+  EXPECT_EQ(run(e, {along_row(2, 12, 19.5f, 20.0f)})[0].count, 0) << "t = 12 .. 19 only";
+  EXPECT_EQ(run(e, {along_row(7, 0, 29, 20.0f)})[0].count, 0) << "a row below the image";
+  EXPECT_EQ(run(e, {along_row(2, 5, 4, 20.0f)})[0].count, 0) << "an empty range";
+  // A diagonal segment visits each pixel once.
+  SearchRequest d = along_row(0, 0, 6, 20.0f);
+  d.dir_x = d.dir_y = static_cast<float>(M_SQRT1_2);
+  const auto px = ref::segment_pixels(d, 30, 5);
+  for (std::size_t i = 1; i < px.size(); ++i) EXPECT_FALSE(px[i].x == px[i - 1].x && px[i].y == px[i - 1].y);
+  EXPECT_EQ(px.back().y, 4);
+}
