@@ -38,6 +38,9 @@ add_library(thinobs STATIC
   host/sonar_alarm.cpp
   host/error.cpp
   host/stages.cpp
+  host/edge_threshold.cpp
+  host/motion_prior.cpp
+  host/inverse_depth.cpp
   ref/edges.cpp
   ref/distance.cpp
   ref/search.cpp

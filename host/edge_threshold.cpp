@@ -1,0 +1,22 @@
+#include "host/edge_threshold.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace thinobs {
+
+EdgeThreshold::EdgeThreshold(const EdgeParams& start, const ThresholdControl& control)
+    : params_(start), control_(control) {
+  if (control_.target_edges > 0) params_.low_threshold = params_.high_threshold * control_.low_over_high;
+}
+
+void EdgeThreshold::update(int edge_count) {
+  if (control_.target_edges <= 0) return;
+  // Multiplicative, so the step is relative; bounded so that one odd frame cannot swing it far.
+  const double ratio = std::clamp(std::max(edge_count, 1) / double(control_.target_edges), 0.25, 4.0);
+  params_.high_threshold =
+      std::clamp(params_.high_threshold * std::pow(ratio, control_.gain), control_.min_high, control_.max_high);
+  params_.low_threshold = params_.high_threshold * control_.low_over_high;
+}
+
+}  // namespace thinobs

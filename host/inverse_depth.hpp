@@ -1,0 +1,38 @@
+#pragma once
+// The inverse depth of an edge as a Gaussian (rho [1/m], variance), carried
+// from frame to frame (propagation with the motion) and fused with new
+// observations (a scalar EKF), as in REBVO and the paper (Sections 3.1.2, 3.2).
+#include <Eigen/Geometry>
+
+#include "host/types.hpp"
+
+namespace thinobs {
+
+struct InverseDepth {
+  double rho = 0;       // 1 / depth [1/m]
+  double variance = 0;  // of rho [1/m^2]
+};
+
+// Bounds of rho: 5 cm to 1 km.
+constexpr double kMinInverseDepth = 1e-3, kMaxInverseDepth = 20;
+
+struct Propagated {
+  bool valid = false;       // false when the point falls behind the new camera
+  Eigen::Vector2d pixel;    // where the edge lands in the new frame
+  InverseDepth estimate;
+};
+
+// Moves an edge at `pixel` with inverse depth `d` by p_new = T * p_current.
+// Variance: the first-order propagation of rho through the motion, plus
+// `process_sigma`^2 for what the motion model leaves out.
+Propagated propagate(const Eigen::Vector2d& pixel, const InverseDepth& d, const Eigen::Isometry3d& T_new_current,
+                     const RectifiedGeometry& g, double process_sigma);
+
+// The Kalman update of a scalar state with a direct measurement of it.
+InverseDepth fuse(const InverseDepth& prior, double measurement, double measurement_variance);
+
+// Stereo: rho = u / (B f) and sigma_u = B f sigma (paper Section 3.2).
+inline double disparity_of(double rho, const RectifiedGeometry& g) { return rho * g.baseline * g.fx; }
+inline double inverse_depth_of(double disparity, const RectifiedGeometry& g) { return disparity / (g.baseline * g.fx); }
+
+}  // namespace thinobs

@@ -1,0 +1,83 @@
+#include "host/motion_prior.hpp"
+
+#include <algorithm>
+
+namespace thinobs {
+
+std::optional<Eigen::Isometry3d> interpolate_pose(const std::vector<PoseSample>& poses, Timestamp t) {
+  if (poses.empty() || t < poses.front().t || t > poses.back().t) return std::nullopt;
+  const auto it = std::lower_bound(poses.begin(), poses.end(), t, [](const PoseSample& p, Timestamp v) { return p.t < v; });
+  if (it->t == t) return it->T;
+  const PoseSample& b = *it;
+  const PoseSample& a = *(it - 1);
+  const double s = static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(a.T.linear()).slerp(s, Eigen::Quaterniond(b.T.linear())).toRotationMatrix();
+  T.translation() = (1 - s) * a.T.translation() + s * b.T.translation();
+  return T;
+}
+
+std::optional<Eigen::Matrix3d> integrate_gyro(const std::vector<ImuSample>& imu, const Eigen::Matrix3d& R_body_imu,
+                                              Timestamp t0, Timestamp t1) {
+  if (imu.size() < 2 || t0 < imu.front().t || t1 > imu.back().t || t1 < t0) return std::nullopt;
+  const auto rate_at = [&](Timestamp t) {  // linear between samples
+    auto it = std::lower_bound(imu.begin(), imu.end(), t, [](const ImuSample& s, Timestamp v) { return s.t < v; });
+    if (it == imu.begin()) return it->gyro;
+    const ImuSample& b = *it;
+    const ImuSample& a = *(it - 1);
+    const double s = static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
+    return Eigen::Vector3d((1 - s) * a.gyro + s * b.gyro);
+  };
+  // Steps at every sample inside (t0, t1), plus the two ends.
+  std::vector<Timestamp> ts{t0};
+  for (const auto& s : imu)
+    if (s.t > t0 && s.t < t1) ts.push_back(s.t);
+  ts.push_back(t1);
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // imu0 <- imu(t)
+  for (std::size_t k = 0; k + 1 < ts.size(); ++k) {
+    const double dt = (ts[k + 1] - ts[k]) * 1e-9;
+    const Eigen::Vector3d w = 0.5 * (rate_at(ts[k]) + rate_at(ts[k + 1])) * dt;
+    if (w.norm() > 0) R = R * Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  }
+  return R_body_imu * R * R_body_imu.transpose();  // body0 <- body1
+}
+
+MotionPriorSource::MotionPriorSource(const Eigen::Isometry3d& T_B_C, std::vector<PoseSample> odometry,
+                                     std::vector<ImuSample> imu, const Eigen::Isometry3d& imu_T_BS)
+    : T_B_C_(T_B_C), T_C_B_(T_B_C.inverse()), odometry_(std::move(odometry)), imu_(std::move(imu)),
+      R_body_imu_(imu_T_BS.linear()) {}
+
+MotionPrior MotionPriorSource::between(Timestamp current, Timestamp next) const {
+  MotionPrior p;
+  const auto o0 = interpolate_pose(odometry_, current), o1 = interpolate_pose(odometry_, next);
+  if (o0 && o1) {
+    const Eigen::Isometry3d T_b0_b1 = o0->inverse() * *o1;
+    // Camera 1 <- camera 0: C1 <- B1 <- B0 <- C0.
+    p.T_new_current = T_C_B_ * T_b0_b1.inverse() * T_B_C_;
+    p.source = MotionPrior::Source::odometry;
+    return p;
+  }
+  // Constant velocity, scaled to this step's length.
+  const double dt = (next - current) * 1e-9;
+  Eigen::Isometry3d cv = Eigen::Isometry3d::Identity();
+  if (last_dt_ > 0) {
+    const double s = dt / last_dt_;
+    const Eigen::AngleAxisd aa(last_.linear());
+    cv.linear() = Eigen::AngleAxisd(aa.angle() * s, aa.axis()).toRotationMatrix();
+    cv.translation() = last_.translation() * s;
+  }
+  p.T_new_current = cv;
+  if (const auto R_b0_b1 = integrate_gyro(imu_, R_body_imu_, current, next)) {
+    const Eigen::Matrix3d R_c0_c1 = T_C_B_.linear() * *R_b0_b1 * T_B_C_.linear();
+    p.T_new_current.linear() = R_c0_c1.transpose();
+    p.source = MotionPrior::Source::gyro;
+  }
+  return p;
+}
+
+void MotionPriorSource::set_last_motion(const Eigen::Isometry3d& T_new_current, double dt_s) {
+  last_ = T_new_current;
+  last_dt_ = dt_s;
+}
+
+}  // namespace thinobs

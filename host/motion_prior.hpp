@@ -1,0 +1,50 @@
+#pragma once
+// The motion prior between two frames, in the rectified left camera frame, as
+// the tracker starts from it (paper Eq. 2: w0, v0). The paper's convention:
+// a point p_c of the current frame is p_n = R p_c + v in the new frame.
+//
+// Sources, best first: odom0 (metric, through T_BS), else the gyro of imu0 for
+// the rotation with the last translation kept, else constant velocity.
+#include <optional>
+#include <vector>
+
+#include "host/types.hpp"
+
+namespace thinobs {
+
+// The pose at time t by linear / spherical interpolation; nullopt outside the samples.
+std::optional<Eigen::Isometry3d> interpolate_pose(const std::vector<PoseSample>& poses, Timestamp t);
+
+// The rotation of the body from t0 to t1 (R_b0_b1) from the gyro, midpoint rule;
+// nullopt where the IMU does not cover [t0, t1].
+std::optional<Eigen::Matrix3d> integrate_gyro(const std::vector<ImuSample>& imu, const Eigen::Matrix3d& R_body_imu,
+                                              Timestamp t0, Timestamp t1);
+
+struct MotionPrior {
+  enum class Source { odometry, gyro, constant_velocity };
+  Source source = Source::constant_velocity;
+  Eigen::Isometry3d T_new_current = Eigen::Isometry3d::Identity();  // p_new = T * p_current
+  bool metric() const { return source == Source::odometry; }
+};
+
+class MotionPriorSource {
+ public:
+  // T_B_C: body <- rectified left camera; imu_T_BS: body <- IMU sensor.
+  MotionPriorSource(const Eigen::Isometry3d& T_B_C, std::vector<PoseSample> odometry, std::vector<ImuSample> imu,
+                    const Eigen::Isometry3d& imu_T_BS);
+
+  MotionPrior between(Timestamp current, Timestamp next) const;
+  // What the tracker estimated for the last step: constant velocity uses it.
+  void set_last_motion(const Eigen::Isometry3d& T_new_current, double dt_s);
+  bool has_odometry() const { return !odometry_.empty(); }
+
+ private:
+  Eigen::Isometry3d T_B_C_, T_C_B_;
+  std::vector<PoseSample> odometry_;
+  std::vector<ImuSample> imu_;
+  Eigen::Matrix3d R_body_imu_;
+  Eigen::Isometry3d last_ = Eigen::Isometry3d::Identity();
+  double last_dt_ = 0;
+};
+
+}  // namespace thinobs

@@ -1,0 +1,55 @@
+#include <gtest/gtest.h>
+
+#include "host/inverse_depth.hpp"
+
+using namespace thinobs;
+
+namespace {
+RectifiedGeometry geometry() {
+  RectifiedGeometry g;
+  g.width = 640, g.height = 480, g.fx = g.fy = 500, g.cx = 319.5, g.cy = 239.5, g.baseline = 0.12;
+  return g;
+}
+}  // namespace
+
+TEST(InverseDepth, ForwardMotionBringsAPointCloserByHand) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(0, 0, -0.1);  // the camera moves 10 cm forward
+  const Propagated p = propagate({319.5, 239.5}, {0.5, 0.01}, T, geometry(), 0.0);
+  ASSERT_TRUE(p.valid);
+  EXPECT_NEAR(p.estimate.rho, 1 / 1.9, 1e-12);  // 2 m -> 1.9 m
+  // d rho' / d rho = 1 / (1 + rho v_z)^2 = 1 / 0.95^2.
+  EXPECT_NEAR(p.estimate.variance, 0.01 / std::pow(0.95, 4), 1e-12);
+  EXPECT_NEAR(p.pixel.x(), 319.5, 1e-9);
+  // Off-axis, the point moves outwards in the image.
+  const Propagated q = propagate({419.5, 239.5}, {0.5, 0.01}, T, geometry(), 0.001);
+  EXPECT_NEAR(q.pixel.x(), 319.5 + 100 * 2 / 1.9, 1e-9);
+  EXPECT_NEAR(q.estimate.variance, 0.01 / std::pow(0.95, 4) + 1e-6, 1e-12);
+}
+
+TEST(InverseDepth, RotationKeepsDepthOnTheAxisAndBehindIsInvalid) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Propagated p = propagate({319.5, 239.5}, {0.25, 0.0}, T, geometry(), 0.0);
+  ASSERT_TRUE(p.valid);
+  EXPECT_NEAR(p.estimate.rho, 0.25 / std::cos(0.1), 1e-12);  // z' = 4 cos(0.1)
+  T.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  EXPECT_FALSE(propagate({319.5, 239.5}, {0.25, 0.0}, T, geometry(), 0.0).valid);
+}
+
+TEST(InverseDepth, FusionIsTheScalarKalmanUpdate) {
+  const InverseDepth post = fuse({0.5, 0.04}, 0.6, 0.01);
+  // K = 0.04 / 0.05 = 0.8; rho = 0.5 + 0.8 * 0.1; P = 0.2 * 0.04.
+  EXPECT_NEAR(post.rho, 0.58, 1e-12);
+  EXPECT_NEAR(post.variance, 0.008, 1e-12);
+  // A vague measurement barely moves it; a sure one takes over.
+  EXPECT_NEAR(fuse({0.5, 0.01}, 2.0, 1e6).rho, 0.5, 1e-6);
+  EXPECT_NEAR(fuse({0.5, 100}, 2.0, 1e-6).rho, 2.0, 1e-6);
+  EXPECT_EQ(fuse({0.5, 0.01}, 1e6, 1e-9).rho, kMaxInverseDepth);
+}
+
+TEST(InverseDepth, DisparityConversionsFollowUEqualsBfd) {
+  const RectifiedGeometry g = geometry();
+  EXPECT_NEAR(disparity_of(0.5, g), 30.0, 1e-12);  // 0.12 * 500 * 0.5
+  EXPECT_NEAR(inverse_depth_of(30.0, g), 0.5, 1e-12);
+}

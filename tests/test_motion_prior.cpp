@@ -1,0 +1,76 @@
+#include <gtest/gtest.h>
+
+#include "fixtures.hpp"
+#include "host/io/sequence.hpp"
+#include "host/motion_prior.hpp"
+
+using namespace thinobs;
+
+namespace {
+
+double angle_deg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180 / M_PI; }
+
+// Ground-truth camera motion between two frame times (p_new = T p_current).
+Eigen::Isometry3d truth(const Sequence& s, Timestamp a, Timestamp b) {
+  std::vector<PoseSample> gt;
+  for (const auto& g : s.ground_truth()) gt.push_back({g.t, g.T_world_body});
+  const Eigen::Isometry3d T_w_b0 = *interpolate_pose(gt, a), T_w_b1 = *interpolate_pose(gt, b);
+  const Eigen::Isometry3d& T_B_C = s.geometry().T_B_C;
+  return T_B_C.inverse() * T_w_b1.inverse() * T_w_b0 * T_B_C;
+}
+
+}  // namespace
+
+TEST(MotionPrior, InterpolatesPoses) {
+  std::vector<PoseSample> p(2);
+  p[0].t = 0;
+  p[1].t = 100;
+  p[1].T.translation() = Eigen::Vector3d(1, 2, 3);
+  p[1].T.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const auto m = interpolate_pose(p, 25);
+  ASSERT_TRUE(m);
+  EXPECT_TRUE(m->translation().isApprox(Eigen::Vector3d(0.25, 0.5, 0.75)));
+  EXPECT_NEAR(Eigen::AngleAxisd(m->linear()).angle(), 0.1, 1e-12);
+  EXPECT_FALSE(interpolate_pose(p, 101));
+}
+
+TEST(MotionPrior, OdometryGivesTheMetricCameraMotion) {
+  const Sequence s = Sequence::open(test::generated("branch", 41, 320, 240, 3));
+  const MotionPriorSource src(s.geometry().T_B_C, s.odometry(), s.imu(), s.imu_sensor()->T_BS);
+  for (std::size_t i = 0; i + 1 < s.frame_count(); i += 5) {
+    const MotionPrior p = src.between(s.timestamp(i), s.timestamp(i + 1));
+    ASSERT_EQ(p.source, MotionPrior::Source::odometry);
+    EXPECT_TRUE(p.metric());
+    const Eigen::Isometry3d gt = truth(s, s.timestamp(i), s.timestamp(i + 1));
+    // Forward along the camera's z: the scene comes closer.
+    EXPECT_LT(p.T_new_current.translation().z(), 0);
+    // Wheel odometry: a few per cent of the step, and blind to the vibration's roll and pitch.
+    EXPECT_LT((p.T_new_current.translation() - gt.translation()).norm(), 0.06 * gt.translation().norm() + 0.002);
+    EXPECT_LT(angle_deg(p.T_new_current.linear().transpose() * gt.linear()), 1.0);
+  }
+}
+
+TEST(MotionPrior, GyroGivesTheRotationWithoutOdometry) {
+  const Sequence s = Sequence::open(test::generated("branch", 41, 320, 240, 3));
+  MotionPriorSource src(s.geometry().T_B_C, {}, s.imu(), s.imu_sensor()->T_BS);
+  EXPECT_FALSE(src.has_odometry());
+  for (std::size_t i = 0; i + 1 < s.frame_count(); i += 5) {
+    const MotionPrior p = src.between(s.timestamp(i), s.timestamp(i + 1));
+    ASSERT_EQ(p.source, MotionPrior::Source::gyro);
+    EXPECT_FALSE(p.metric());
+    const Eigen::Isometry3d gt = truth(s, s.timestamp(i), s.timestamp(i + 1));
+    EXPECT_LT(angle_deg(p.T_new_current.linear().transpose() * gt.linear()), 0.05);
+  }
+}
+
+TEST(MotionPrior, ConstantVelocityScalesTheLastMotion) {
+  MotionPriorSource src(Eigen::Isometry3d::Identity(), {}, {}, Eigen::Isometry3d::Identity());
+  Eigen::Isometry3d last = Eigen::Isometry3d::Identity();
+  last.translation() = Eigen::Vector3d(0, 0, -0.02);
+  last.linear() = Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  src.set_last_motion(last, 0.05);
+  const MotionPrior p = src.between(0, 100'000'000);  // twice as long a step
+  EXPECT_EQ(p.source, MotionPrior::Source::constant_velocity);
+  EXPECT_TRUE(p.T_new_current.translation().isApprox(Eigen::Vector3d(0, 0, -0.04)));
+  EXPECT_NEAR(Eigen::AngleAxisd(p.T_new_current.linear()).angle(), 0.02, 1e-12);
+}
