@@ -30,3 +30,9 @@ gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60
 add_test(NAME cli_help COMMAND thinobs_cli --help)
 add_test(NAME cli_synth_list COMMAND thinobs_cli synth --list)
 set_tests_properties(cli_synth_list PROPERTIES PASS_REGULAR_EXPRESSION "white_wall")
+
+# A malformed calibration stops the command before any work, naming file and line.
+add_test(NAME cli_bad_sensor_yaml_is_named
+  COMMAND thinobs_cli sgbm ${CMAKE_CURRENT_SOURCE_DIR}/data/broken-sequence -o ${CMAKE_BINARY_DIR}/test-tmp/broken-out)
+set_tests_properties(cli_bad_sensor_yaml_is_named PROPERTIES
+  PASS_REGULAR_EXPRESSION "error: .*broken-sequence/mav0/cam0/sensor.yaml:[0-9]+")

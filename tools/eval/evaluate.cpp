@@ -68,6 +68,10 @@ SetScore evaluate_set(const fs::path& sequences, const fs::path& runs, const Rep
     if (fs::is_directory(e.path() / "mav0")) dirs.push_back(e.path());
   std::sort(dirs.begin(), dirs.end());
   if (dirs.empty()) throw InputError::at(sequences, 0, "holds no sequence (no */mav0)");
+  // Every sequence is read and checked before any is scored: a broken one stops the set at once.
+  for (const auto& d : dirs)
+    if (!Sequence::open(d, report).volume())
+      throw InputError::at(d / "gt" / "volume.yaml", 0, "missing: the volume S is needed to score");
   SetScore set;
   std::vector<AlarmScore> alarms;
   for (const auto& d : dirs) {
