@@ -41,6 +41,7 @@ add_library(thinobs STATIC
   host/edge_threshold.cpp
   host/motion_prior.cpp
   host/inverse_depth.cpp
+  host/tracker.cpp
   ref/edges.cpp
   ref/distance.cpp
   ref/search.cpp

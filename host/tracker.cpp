@@ -1,0 +1,152 @@
+#include "host/tracker.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+namespace thinobs {
+
+namespace {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+Eigen::Vector3d log_rotation(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+Eigen::Matrix3d exp_rotation(const Eigen::Vector3d& w) {
+  const double a = w.norm();
+  return a > 0 ? Eigen::AngleAxisd(a, w / a).toRotationMatrix() : Eigen::Matrix3d::Identity();
+}
+
+struct Normal {
+  Mat6 H = Mat6::Zero();
+  Vec6 b = Vec6::Zero();
+  double cost = 0;
+  int matches = 0;
+  double sum_sq = 0;
+};
+
+// Builds the normal equations at pose T: matches are found anew at every pose.
+Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges, const DistanceField& field,
+                 const RectifiedGeometry& g, const Eigen::Isometry3d& T, const MotionPrior& prior,
+                 const TrackerParams& p) {
+  Normal n;
+  const double radius_sq = p.search_radius_px * p.search_radius_px;
+  const double cos_max = std::cos(p.max_angle_deg * M_PI / 180.0);
+  const auto huber_cost = [&](double r) {
+    const double a = std::abs(r);
+    return a <= p.huber_px ? 0.5 * r * r : p.huber_px * (a - 0.5 * p.huber_px);
+  };
+  const double unmatched_cost = huber_cost(p.search_radius_px);  // keeps costs of different match sets comparable
+  const int W = field.squared.cols, H = field.squared.rows;
+  for (const TrackedEdge& e : edges) {
+    const Eigen::Vector3d m((e.pixel.x() - g.cx) / g.fx, (e.pixel.y() - g.cy) / g.fy, 1.0);
+    const Eigen::Vector3d X = T.linear() * m / e.depth.rho + T.translation();
+    if (X.z() <= 1e-3) {
+      n.cost += unmatched_cost;
+      continue;
+    }
+    const double u = g.fx * X.x() / X.z() + g.cx, v = g.fy * X.y() / X.z() + g.cy;
+    const int ix = static_cast<int>(std::lround(u)), iy = static_cast<int>(std::lround(v));
+    int j = -1;
+    if (ix >= 0 && iy >= 0 && ix < W && iy < H && field.squared(iy, ix) <= radius_sq) j = field.nearest(iy, ix);
+    if (j >= 0) {
+      const EdgePixel& q = new_edges.edges[j];
+      const Eigen::Vector2d gq(q.gx, q.gy);
+      const double dot = gq.dot(e.gradient);
+      if (!(dot > cos_max * gq.norm() * e.gradient.norm())) j = -1;
+    }
+    if (j < 0) {
+      n.cost += unmatched_cost;
+      continue;
+    }
+    const EdgePixel& q = new_edges.edges[j];
+    const Eigen::Vector2d normal = Eigen::Vector2d(q.gx, q.gy).normalized();
+    const double r = (Eigen::Vector2d(u, v) - Eigen::Vector2d(q.x, q.y)).dot(normal);
+    // Jacobian of the projection, and of the point under a left perturbation (dw, dv).
+    Eigen::Matrix<double, 2, 3> Jp;
+    Jp << g.fx / X.z(), 0, -g.fx * X.x() / (X.z() * X.z()), 0, g.fy / X.z(), -g.fy * X.y() / (X.z() * X.z());
+    Eigen::Matrix<double, 3, 6> Jx;
+    Jx << -skew(X), Eigen::Matrix3d::Identity();
+    const Eigen::Matrix<double, 1, 6> J = normal.transpose() * Jp * Jx;
+    // An edge of uncertain depth counts less: its reprojection is uncertain by dp/drho * sigma.
+    const Eigen::Vector3d dX = -T.linear() * m / (e.depth.rho * e.depth.rho);
+    const double sigma_px = std::abs(normal.dot(Jp * dX)) * std::sqrt(e.depth.variance);
+    const double noise = 1.0 / (sigma_px * sigma_px + 1.0);
+    const double robust = std::abs(r) <= p.huber_px ? 1.0 : p.huber_px / std::abs(r);
+    const double w = noise * robust;
+    n.H += w * J.transpose() * J;
+    n.b += w * J.transpose() * r;
+    n.cost += noise * huber_cost(r);
+    ++n.matches;
+    n.sum_sq += r * r;
+  }
+  // Eq. 2's priors, each weighted by its noise.
+  const Eigen::Vector3d rw = log_rotation(T.linear() * prior.T_new_current.linear().transpose());
+  const Eigen::Vector3d rv = T.translation() - prior.T_new_current.translation();
+  const double lw = 1.0 / (p.prior_rotation_sigma * p.prior_rotation_sigma);
+  const double lv = 1.0 / (p.prior_translation_sigma * p.prior_translation_sigma);
+  Eigen::Matrix<double, 6, 6> Jprior = Mat6::Zero();
+  Jprior.topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity();
+  Jprior.bottomLeftCorner<3, 3>() = -skew(T.translation());
+  Jprior.bottomRightCorner<3, 3>() = Eigen::Matrix3d::Identity();
+  Vec6 rp;
+  rp << rw, rv;
+  Vec6 lambda;
+  lambda << lw, lw, lw, lv, lv, lv;
+  n.H += Jprior.transpose() * lambda.asDiagonal() * Jprior;
+  n.b += Jprior.transpose() * lambda.asDiagonal() * rp;
+  n.cost += 0.5 * rp.dot(lambda.asDiagonal() * rp);
+  return n;
+}
+
+Eigen::Isometry3d apply(const Eigen::Isometry3d& T, const Vec6& d) {
+  const Eigen::Matrix3d dR = exp_rotation(d.head<3>());
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = dR * T.linear();
+  out.translation() = dR * T.translation() + d.tail<3>();
+  return out;
+}
+
+}  // namespace
+
+TrackResult track(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges, const DistanceField& field,
+                  const RectifiedGeometry& g, const MotionPrior& prior, const TrackerParams& p) {
+  TrackResult result;
+  Eigen::Isometry3d T = prior.T_new_current;  // LM starts at the prior (paper Section 3.1.2)
+  Normal n = linearise(edges, new_edges, field, g, T, prior, p);
+  double mu = 1e-3;
+  for (int it = 0; it < p.max_iterations; ++it) {
+    result.iterations = it + 1;
+    Mat6 A = n.H;
+    A.diagonal() *= 1.0 + mu;
+    const Vec6 d = A.ldlt().solve(-n.b);
+    const Eigen::Isometry3d T_try = apply(T, d);
+    const Normal n_try = linearise(edges, new_edges, field, g, T_try, prior, p);
+    if (n_try.cost < n.cost) {
+      T = T_try;
+      n = n_try;
+      mu = std::max(mu / 3.0, 1e-7);
+      if (d.norm() < 1e-7) break;
+    } else {
+      mu *= 4.0;
+      if (mu > 1e6) break;
+    }
+  }
+  result.T_new_current = T;
+  result.matches = n.matches;
+  result.rms_px = n.matches ? std::sqrt(n.sum_sq / n.matches) : 0.0;
+  result.covariance = n.H.ldlt().solve(Mat6::Identity());
+  result.lost = n.matches < p.min_matches || n.matches < p.min_match_share * static_cast<double>(edges.size());
+  return result;
+}
+
+}  // namespace thinobs

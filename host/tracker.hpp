@@ -1,0 +1,46 @@
+#pragma once
+// Frame-to-frame tracking (paper Eq. 1 and 2): Levenberg-Marquardt on the
+// distance, along the matched new edge's gradient, between each current edge
+// warped by its inverse depth and the nearest edge of the new frame, plus
+// priors that hold the motion near the odometry/IMU prior.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "host/inverse_depth.hpp"
+#include "host/motion_prior.hpp"
+#include "host/stages.hpp"
+
+namespace thinobs {
+
+// An edge of the current frame with what mapping knows of its depth.
+struct TrackedEdge {
+  Eigen::Vector2d pixel;
+  Eigen::Vector2d gradient;
+  InverseDepth depth;
+};
+
+struct TrackerParams {
+  double search_radius_px = 10;    // a warped edge matches the nearest new edge within this distance
+  double huber_px = 2;             // robust weight: quadratic within, linear beyond
+  double max_angle_deg = 45;       // gradient directions of a match agree within this
+  double prior_rotation_sigma = 0.01;     // rad: how far the prior's rotation may be off
+  double prior_translation_sigma = 0.01;  // m: and its translation
+  int max_iterations = 12;
+  int min_matches = 30;            // fewer: tracking is lost
+  double min_match_share = 0.2;    // or fewer than this share of the edges
+};
+
+struct TrackResult {
+  Eigen::Isometry3d T_new_current = Eigen::Isometry3d::Identity();  // p_new = T p_current
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();  // of (w, v)
+  int matches = 0;
+  double rms_px = 0;  // of the matched residuals
+  int iterations = 0;
+  bool lost = false;  // too few matches: the caller resets rather than trusting the pose
+};
+
+TrackResult track(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges, const DistanceField& field,
+                  const RectifiedGeometry& g, const MotionPrior& prior, const TrackerParams& params);
+
+}  // namespace thinobs

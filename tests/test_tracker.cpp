@@ -1,0 +1,108 @@
+// LM tracking recovers a known motion from synthetic edges.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "host/backend.hpp"
+#include "host/tracker.hpp"
+
+using namespace thinobs;
+
+namespace {
+
+RectifiedGeometry geometry() {
+  RectifiedGeometry g;
+  g.width = 640, g.height = 480, g.fx = g.fy = 500, g.cx = 319.5, g.cy = 239.5, g.baseline = 0.12;
+  return g;
+}
+
+struct Synthetic {
+  std::vector<TrackedEdge> current;
+  EdgeMap next;
+  DistanceField field;
+};
+
+// Edge points at 1.5-4 m with random gradient directions, seen now (on the
+// pixel grid) and after the motion T (the new edge map, on its grid too).
+Synthetic make_scene(const Eigen::Isometry3d& T, int count, std::uint32_t seed) {
+  const RectifiedGeometry g = geometry();
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> ux(20, 619), uy(20, 459);
+  std::uniform_real_distribution<double> depth(1.5, 4.0), angle(0, 2 * M_PI);
+  Synthetic s;
+  s.next.mask = cv::Mat1b(480, 640, uchar(0));
+  s.next.index = cv::Mat1i(480, 640, -1);
+  for (int i = 0; i < count; ++i) {
+    const int x = ux(rng), y = uy(rng);
+    const double z = depth(rng), a = angle(rng);
+    const Eigen::Vector3d X = g.back_project(x, y, z);
+    const Eigen::Vector3d Xn = T * X;
+    const int nx = static_cast<int>(std::lround(g.fx * Xn.x() / Xn.z() + g.cx));
+    const int ny = static_cast<int>(std::lround(g.fy * Xn.y() / Xn.z() + g.cy));
+    if (nx < 0 || ny < 0 || nx >= 640 || ny >= 480 || s.next.mask(ny, nx)) continue;
+    const Eigen::Vector2d grad(30 * std::cos(a), 30 * std::sin(a));
+    s.current.push_back({Eigen::Vector2d(x, y), grad, {1.0 / z, 1e-6}});
+    s.next.mask(ny, nx) = 255;
+    s.next.index(ny, nx) = static_cast<int>(s.next.edges.size());
+    s.next.edges.push_back({nx, ny, static_cast<float>(grad.x()), static_cast<float>(grad.y()), 30});
+  }
+  make_backend("ref")->distance(s.next, s.field);
+  return s;
+}
+
+Eigen::Isometry3d motion(double forward, double lateral, double yaw_deg, double pitch_deg) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(pitch_deg * M_PI / 180, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(lateral, 0, -forward);
+  return T;
+}
+
+double rotation_error_deg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180 / M_PI;
+}
+
+}  // namespace
+
+TEST(Tracker, RecoversAKnownMotionFromAnOffPrior) {
+  const Eigen::Isometry3d truth = motion(0.03, 0.008, 0.6, -0.3);
+  const Synthetic s = make_scene(truth, 900, 1);
+  MotionPrior prior;
+  prior.source = MotionPrior::Source::odometry;
+  prior.T_new_current = motion(0.027, 0.0, 0.4, 0.0);  // a wheel-odometry-like prior, a little off
+  TrackerParams p;
+  p.prior_rotation_sigma = 0.05;  // weak priors: the edges decide
+  p.prior_translation_sigma = 0.05;
+  const TrackResult r = track(s.current, s.next, s.field, geometry(), prior, p);
+  EXPECT_FALSE(r.lost);
+  EXPECT_GT(r.matches, 0.9 * s.current.size());
+  EXPECT_LT(rotation_error_deg(r.T_new_current, truth), 0.03);
+  EXPECT_LT((r.T_new_current.translation() - truth.translation()).norm(), 0.002);
+  EXPECT_LT(r.rms_px, 0.5) << "what remains is the pixel grid's rounding";
+  // The covariance is a covariance.
+  EXPECT_GT(r.covariance.diagonal().minCoeff(), 0);
+}
+
+TEST(Tracker, StrongPriorsHoldThePoseAtThePrior) {
+  const Eigen::Isometry3d truth = motion(0.03, 0.0, 0.5, 0.0);
+  const Synthetic s = make_scene(truth, 900, 2);
+  MotionPrior prior;
+  prior.T_new_current = motion(0.02, 0.0, 0.5, 0.0);
+  TrackerParams p;
+  p.prior_translation_sigma = 1e-5;
+  const TrackResult r = track(s.current, s.next, s.field, geometry(), prior, p);
+  EXPECT_NEAR(r.T_new_current.translation().z(), -0.02, 5e-4) << "lambda_v large: v stays at v0";
+}
+
+TEST(Tracker, TooFewMatchesIsLost) {
+  const Eigen::Isometry3d truth = motion(0.03, 0.0, 0.0, 0.0);
+  Synthetic s = make_scene(truth, 900, 3);
+  // The new frame shows something else entirely: the edges moved 40 px, beyond the search radius.
+  const Synthetic other = make_scene(motion(0.03, 0.1, 0.0, 0.0), 900, 3);
+  MotionPrior prior;
+  prior.T_new_current = truth;
+  const TrackResult r = track(s.current, other.next, other.field, geometry(), prior, {});
+  EXPECT_TRUE(r.lost);
+  EXPECT_TRUE(track({}, s.next, s.field, geometry(), prior, {}).lost) << "no edges at all";
+}
