@@ -42,6 +42,7 @@ add_library(thinobs STATIC
   host/motion_prior.cpp
   host/inverse_depth.cpp
   host/tracker.cpp
+  host/labelling.cpp
   ref/edges.cpp
   ref/distance.cpp
   ref/search.cpp

@@ -1,0 +1,37 @@
+#pragma once
+// Obstacle labelling (paper Algorithm 1) and the vision alarm: an edge is an
+// obstacle when its depth is certain (sigma < sigma_th), it was matched in more
+// than t_th frames and its 3-D point lies in S; when the count is between
+// cnt_l and cnt_h, small connected groups of obstacle edges are dropped.
+#include <vector>
+
+#include "host/types.hpp"
+
+namespace thinobs {
+
+struct LabelParams {
+  double sigma_th = 0.05;  // [1/m]: standard deviation of the inverse depth
+  int t_th = 2;            // frames an edge must have been matched in (more than this)
+  int cnt_l = 20, cnt_h = 4000;  // filter small components only between these counts
+  int n_t = 4;             // neighbourhood: L1 distance under n_t, on an image shrunk by n_t
+  int min_component = 12;  // obstacle pixels a component needs to stay
+  int alarm_edges = 15;    // vision alarm at this many obstacle edges
+};
+
+struct LabelEdge {
+  int x = 0, y = 0;     // pixel
+  double rho = 0;       // inverse depth [1/m]
+  double sigma = 0;     // its standard deviation
+  int frames = 0;       // t: frames the edge was matched in
+};
+
+// One flag per edge. width, height: the image's.
+std::vector<bool> label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry& g, const Volume& volume,
+                                  const LabelParams& p);
+
+// FILTERSMALLCONNECTEDCOMPONENTS: clears the flags of components (cells of
+// n_t x n_t pixels, 8-connected) holding fewer than min_component obstacle edges.
+void filter_small_components(const std::vector<LabelEdge>& edges, std::vector<bool>& obstacle, int width, int height,
+                             const LabelParams& p);
+
+}  // namespace thinobs

@@ -1,0 +1,67 @@
+// Algorithm 1 on a constructed edge list.
+#include <gtest/gtest.h>
+
+#include "host/labelling.hpp"
+
+using namespace thinobs;
+
+namespace {
+
+RectifiedGeometry geometry() {
+  RectifiedGeometry g;
+  g.width = 640, g.height = 480, g.fx = g.fy = 500, g.cx = 319.5, g.cy = 239.5, g.baseline = 0.12;
+  return g;
+}
+const Volume kVolume{-0.30, 0.30, -0.45, 0.27, 0.25, 1.5};
+
+LabelEdge at(int x, int y, double depth_m, double sigma = 0.01, int frames = 5) { return {x, y, 1.0 / depth_m, sigma, frames}; }
+
+// A wire 1 m ahead across the middle of the image: 60 edges.
+std::vector<LabelEdge> wire() {
+  std::vector<LabelEdge> e;
+  for (int x = 250; x < 310; ++x) e.push_back(at(x, 240, 1.0));
+  return e;
+}
+
+}  // namespace
+
+TEST(Labelling, StableEdgesInsideTheVolumeAreObstacles) {
+  auto e = wire();
+  e.push_back(at(320, 240, 3.0));                // too far
+  e.push_back(at(320, 400, 1.0));                // 0.32 m below the camera: under y_max? y = 0.32 > 0.27
+  e.push_back(at(100, 240, 1.0));                // 0.44 m to the left: outside x
+  e.push_back(at(300, 250, 1.0, 0.2));           // uncertain
+  e.push_back(at(301, 250, 1.0, 0.01, 2));       // seen in only t_th frames
+  const auto o = label_obstacles(e, geometry(), kVolume, {});
+  for (int i = 0; i < 60; ++i) EXPECT_TRUE(o[i]) << i;
+  for (std::size_t i = 60; i < e.size(); ++i) EXPECT_FALSE(o[i]) << i;
+}
+
+TEST(Labelling, SmallComponentsAreDroppedOnlyBetweenTheCounts) {
+  auto e = wire();
+  // Three stray edges, far apart from each other and from the wire, all inside S.
+  for (const int x : {200, 360, 420}) e.push_back(at(x, 200, 1.2));
+  LabelParams p;
+  auto o = label_obstacles(e, geometry(), kVolume, p);  // 63 in [20, 4000]: filtered
+  EXPECT_TRUE(o[0]);
+  for (std::size_t i = 60; i < e.size(); ++i) EXPECT_FALSE(o[i]) << "stray edge " << i;
+  p.cnt_l = 100;  // 63 < cnt_l: likely no obstacle, no filtering
+  o = label_obstacles(e, geometry(), kVolume, p);
+  for (std::size_t i = 60; i < e.size(); ++i) EXPECT_TRUE(o[i]);
+  p.cnt_l = 20;
+  p.cnt_h = 50;  // 63 > cnt_h: surely an obstacle, no filtering
+  o = label_obstacles(e, geometry(), kVolume, p);
+  for (std::size_t i = 60; i < e.size(); ++i) EXPECT_TRUE(o[i]);
+}
+
+TEST(Labelling, NeighboursWithinNtJoinOneComponent) {
+  // Edges 3 px apart (L1 < n_t = 4) chain into one component of 15; 6 px apart they stay single cells.
+  std::vector<LabelEdge> chain, spread;
+  for (int k = 0; k < 15; ++k) chain.push_back(at(200 + 3 * k, 240, 1.0));
+  for (int k = 0; k < 15; ++k) spread.push_back(at(200 + 9 * k, 240, 1.0));
+  std::vector<bool> oc(chain.size(), true), os(spread.size(), true);
+  filter_small_components(chain, oc, 640, 480, {});
+  filter_small_components(spread, os, 640, 480, {});
+  for (bool b : oc) EXPECT_TRUE(b);
+  for (bool b : os) EXPECT_FALSE(b);
+}
