@@ -43,6 +43,7 @@ add_library(thinobs STATIC
   host/inverse_depth.cpp
   host/tracker.cpp
   host/labelling.cpp
+  host/detector.cpp
   ref/edges.cpp
   ref/distance.cpp
   ref/search.cpp
@@ -69,6 +70,7 @@ add_library(thinobs_tools STATIC
   tools/eval/plot.cpp
   tools/baseline/sgbm.cpp
   tools/import_middlebury.cpp
+  tools/run.cpp
 )
 target_link_libraries(thinobs_tools PUBLIC thinobs Threads::Threads)
 thinobs_warnings(thinobs_tools)

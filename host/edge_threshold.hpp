@@ -9,7 +9,7 @@ namespace thinobs {
 struct ThresholdControl {
   int target_edges = 0;         // 0 = keep the thresholds fixed
   double low_over_high = 0.5;   // the weak threshold as a share of the strong one
-  double min_high = 2, max_high = 100;  // grey levels / px
+  double min_high = 1, max_high = 100;  // grey levels / px
   double gain = 0.5;            // exponent of the correction: (count / target)^gain
 };
 

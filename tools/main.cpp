@@ -11,6 +11,7 @@
 #include "tools/eval/evaluate.hpp"
 #include "tools/import_middlebury.hpp"
 #include "tools/progress.hpp"
+#include "tools/run.hpp"
 #include "tools/synth/sequence_writer.hpp"
 
 namespace fs = std::filesystem;
@@ -137,6 +138,16 @@ int main(int argc, char** argv) {
   mb_cmd->add_option("--focal", mb.focal_px, "focal length [px]");
   mb_cmd->add_option("--baseline", mb.baseline_m, "baseline [m]");
 
+  // run
+  auto* run_cmd = app.add_subcommand("run", "run the thin-obstacle detector on a sequence");
+  std::string run_seq, run_out, run_mode = "stereo", run_backend = "ref";
+  bool run_overlay = false;
+  run_cmd->add_option("SEQ", run_seq, "sequence folder")->required();
+  run_cmd->add_option("-o,--out", run_out, "results folder")->required();
+  run_cmd->add_option("--mode", run_mode, "stereo or mono")->check(CLI::IsMember({"stereo", "mono"}));
+  run_cmd->add_option("--backend", run_backend, "data-parallel backend")->check(CLI::IsMember({"ref"}));
+  run_cmd->add_flag("--overlay", run_overlay, "write overlay pictures");
+
   // demo
   auto* demo_cmd = app.add_subcommand("demo", "render a short scene, run the baseline on it, score it, draw pictures");
   std::string demo_out = "thinobs-demo";
@@ -179,6 +190,16 @@ int main(int argc, char** argv) {
       found.baseline_m = mb.baseline_m;
       import_middlebury(found, mb_out);
       std::cerr << "wrote a one-frame sequence to " << mb_out << "\n";
+      return 0;
+    }
+    if (*run_cmd) {
+      const Sequence seq = Sequence::open(run_seq);
+      cli::RunOptions o;
+      o.config.mode = run_mode == "mono" ? Mode::mono : Mode::stereo;
+      o.config.backend = run_backend;
+      o.overlay = run_overlay;
+      const int n = cli::run_detector(seq, run_out, o, cli::progress_line("run"));
+      std::cerr << "wrote " << n << " frames to " << run_out << "\n";
       return 0;
     }
     if (*demo_cmd) return cli::run_demo(demo_out);

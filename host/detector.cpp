@@ -1,0 +1,256 @@
+#include "host/detector.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace thinobs {
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool same_direction(float ax, float ay, float bx, float by, double max_angle_deg) {
+  const double dot = double(ax) * bx + double(ay) * by;
+  const double na = std::hypot(ax, ay), nb = std::hypot(bx, by);
+  return dot > std::cos(max_angle_deg * M_PI / 180.0) * na * nb;
+}
+
+}  // namespace
+
+Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geometry,
+                   const std::optional<SonarRing>& sonar_ring)
+    : config_(config), geometry_(geometry), backend_(make_backend(config.backend)),
+      threshold_(config.edges, [&] {
+        ThresholdControl c = config.threshold;
+        c.target_edges = static_cast<int>(std::lround(c.target_edges * (double(geometry.width) * geometry.height / (640.0 * 480.0))));
+        return c;
+      }()) {
+  if (config_.mode == Mode::stereo && !(geometry_.baseline > 0))
+    throw std::invalid_argument("stereo mode needs a stereo pair (the geometry has no baseline)");
+  if (config_.mode == Mode::mono)
+    throw std::invalid_argument("mono mode is not implemented yet (issue 3 is in progress): use --mode stereo");
+  if (sonar_ring) sonar_.emplace(*sonar_ring, config_.volume, geometry_.T_B_C.inverse());
+}
+
+void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state) {
+  const double bf = geometry_.baseline * geometry_.fx;
+  const double max_disparity = config_.max_disparity_at_640 * geometry_.width / 640.0;
+  requests_.resize(edges.size());
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    SearchRequest& q = requests_[i];
+    q.origin_x = static_cast<float>(edges[i].x);
+    q.origin_y = static_cast<float>(edges[i].y);
+    q.dir_x = -1;  // the right view sees a point at x - u
+    q.dir_y = 0;
+    q.gx = edges[i].gx;
+    q.gy = edges[i].gy;
+    double lo = 0, hi = max_disparity;
+    if (state[i].rho > 0) {  // a propagated edge: its 2-sigma interval only (paper Section 3.2)
+      const double u = state[i].rho * bf, su = std::sqrt(state[i].variance) * bf;
+      lo = std::max(0.0, u - std::max(2 * su, 1.0));
+      hi = std::min(max_disparity, u + std::max(2 * su, 1.0));
+    }
+    q.t_min = static_cast<float>(std::ceil(lo));
+    q.t_max = static_cast<float>(hi);
+  }
+  backend_->search(right, requests_, config_.search, results_);
+  const double quantisation = config_.stereo_sigma_px * config_.stereo_sigma_px;
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const SearchResult& s = results_[i];
+    if (s.count == 0) continue;
+    // Ambiguous matches (several candidates) give a large variance: little weight.
+    const double rho = s.mean_t / bf, var = (s.variance + quantisation) / (bf * bf);
+    if (!(rho > 0)) continue;
+    state[i] = state[i].rho > 0 ? fuse(state[i], rho, var) : InverseDepth{rho, var};
+  }
+}
+
+void Detector::temporal_update(const Eigen::Isometry3d& T_new_previous, std::vector<DetectedEdge>& edges,
+                               std::vector<InverseDepth>& state) {
+  // A new edge at inverse depth rho lies in the previous frame at pi(a + rho b),
+  // a = R' m, b = v' with (R', v') = previous <- new: a segment of the epipolar line.
+  const Eigen::Isometry3d T = T_new_previous.inverse();
+  const RectifiedGeometry& g = geometry_;
+  const auto project = [&](const Eigen::Vector3d& X) { return Eigen::Vector2d(g.fx * X.x() / X.z() + g.cx, g.fy * X.y() / X.z() + g.cy); };
+  struct Segment {
+    Eigen::Vector3d a, b;
+    double rho_lo, rho_hi;
+    Eigen::Vector2d p0, dir;
+  };
+  std::vector<Segment> segments(edges.size());
+  std::vector<std::size_t> which;
+  requests_.clear();
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const Eigen::Vector3d m((edges[i].x - g.cx) / g.fx, (edges[i].y - g.cy) / g.fy, 1.0);
+    Segment s{T.linear() * m, T.translation(), config_.min_rho, config_.max_rho, {}, {}};
+    if (state[i].rho > 0) {
+      const double sd = std::sqrt(state[i].variance);
+      s.rho_lo = std::max(config_.min_rho * 0.5, state[i].rho - 2 * sd);
+      s.rho_hi = std::min(kMaxInverseDepth, state[i].rho + 2 * sd);
+    }
+    const Eigen::Vector3d X0 = s.a + s.rho_lo * s.b, X1 = s.a + s.rho_hi * s.b;
+    if (X0.z() <= 1e-3 || X1.z() <= 1e-3) continue;
+    const Eigen::Vector2d p0 = project(X0), p1 = project(X1);
+    const double length = (p1 - p0).norm();
+    if (length < config_.min_parallax_px) continue;  // no parallax: nothing to learn
+    s.p0 = p0;
+    s.dir = (p1 - p0) / length;
+    SearchRequest q;
+    q.origin_x = static_cast<float>(p0.x()), q.origin_y = static_cast<float>(p0.y());
+    q.dir_x = static_cast<float>(s.dir.x()), q.dir_y = static_cast<float>(s.dir.y());
+    q.t_min = 0, q.t_max = static_cast<float>(length);
+    q.gx = edges[i].gx, q.gy = edges[i].gy;
+    requests_.push_back(q);
+    segments[i] = s;
+    which.push_back(i);
+  }
+  backend_->search(previous_edges_, requests_, config_.search, results_);
+  const double quantisation = config_.temporal_sigma_px * config_.temporal_sigma_px;
+  for (std::size_t k = 0; k < which.size(); ++k) {
+    const SearchResult& r = results_[k];
+    if (r.count == 0) continue;
+    const std::size_t i = which[k];
+    const Segment& s = segments[i];
+    // Position along the segment -> inverse depth: t(rho) grows monotonically; bisect.
+    const auto t_of = [&](double rho) { return (project(s.a + rho * s.b) - s.p0).dot(s.dir); };
+    double lo = s.rho_lo, hi = s.rho_hi;
+    for (int it = 0; it < 40; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (t_of(mid) < r.mean_t ? lo : hi) = mid;
+    }
+    const double rho = 0.5 * (lo + hi);
+    const double h = 1e-4 * std::max(rho, 1e-3);
+    const double dt_drho = (t_of(rho + h) - t_of(rho - h)) / (2 * h);
+    if (!(std::abs(dt_drho) > 1e-9)) continue;
+    const double var = (r.variance + quantisation) / (dt_drho * dt_drho);
+    state[i] = state[i].rho > 0 ? fuse(state[i], rho, var) : InverseDepth{rho, var};
+  }
+}
+
+FrameResult Detector::process(const StereoInput& frame) {
+  const auto start = std::chrono::steady_clock::now();
+  FrameResult r;
+  r.t = frame.t;
+  if (frame.left.cols != geometry_.width || frame.left.rows != geometry_.height)
+    throw std::invalid_argument("frame size differs from the geometry's");
+
+  // 1. Edges of both views (same thresholds), and the distance field of the left ones.
+  auto t0 = std::chrono::steady_clock::now();
+  const EdgePlan plan = edge_plan(threshold_.params());
+  backend_->edges(frame.left, plan, left_edges_);
+  if (config_.mode == Mode::stereo) backend_->edges(frame.right, plan, right_edges_);
+  threshold_.update(static_cast<int>(left_edges_.edges.size()));
+  r.ms.edges = ms_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  backend_->distance(left_edges_, field_);
+  r.ms.distance = ms_since(t0);
+
+  std::vector<DetectedEdge> edges(left_edges_.edges.size());
+  std::vector<InverseDepth> state(edges.size(), InverseDepth{0, 0});
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const EdgePixel& e = left_edges_.edges[i];
+    edges[i].x = e.x, edges[i].y = e.y, edges[i].gx = e.gx, edges[i].gy = e.gy;
+  }
+
+  // 2. Tracking of the previous frame's edges, started at the prior.
+  t0 = std::chrono::steady_clock::now();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  bool propagate_depths = false;
+  if (have_previous_) {
+    const double dt = (frame.t - previous_t_) * 1e-9;
+    MotionPrior prior;
+    if (frame.prior) {
+      prior = *frame.prior;
+    } else if (last_dt_ > 0) {  // constant velocity
+      const double s = dt / last_dt_;
+      const Eigen::AngleAxisd aa(last_motion_.linear());
+      prior.T_new_current.linear() = Eigen::AngleAxisd(aa.angle() * s, aa.axis()).toRotationMatrix();
+      prior.T_new_current.translation() = last_motion_.translation() * s;
+    }
+    std::vector<TrackedEdge> tracked;
+    for (const DetectedEdge& e : previous_)
+      if (e.rho > 0) tracked.push_back({Eigen::Vector2d(e.x, e.y), Eigen::Vector2d(e.gx, e.gy), {e.rho, e.sigma * e.sigma}});
+    const TrackResult tr = track(tracked, left_edges_, field_, geometry_, prior, config_.tracker);
+    r.tracking_lost = tr.lost;
+    // Lost: start the map afresh rather than carry depths with a wrong pose.
+    T = tr.lost ? prior.T_new_current : tr.T_new_current;
+    propagate_depths = !tr.lost;
+    last_motion_ = T;
+    last_dt_ = dt;
+  }
+  r.T_new_previous = T;
+  r.ms.tracking = ms_since(t0);
+
+  // 3. Propagation: each previous edge's depth moves to the new edge it lands on.
+  t0 = std::chrono::steady_clock::now();
+  if (propagate_depths) {
+    const double radius_sq = config_.propagate_match_px * config_.propagate_match_px;
+    for (const DetectedEdge& e : previous_) {
+      if (!(e.rho > 0)) continue;
+      const Propagated p = propagate({double(e.x), double(e.y)}, {e.rho, e.sigma * e.sigma}, T, geometry_,
+                                     config_.process_sigma);
+      if (!p.valid) continue;
+      const int ix = static_cast<int>(std::lround(p.pixel.x())), iy = static_cast<int>(std::lround(p.pixel.y()));
+      if (ix < 0 || iy < 0 || ix >= geometry_.width || iy >= geometry_.height) continue;
+      if (field_.squared(iy, ix) > radius_sq) continue;
+      const int j = field_.nearest(iy, ix);
+      if (j < 0 || !same_direction(e.gx, e.gy, edges[j].gx, edges[j].gy, config_.search.max_angle_deg)) continue;
+      // Two old edges on one new one: the more certain wins.
+      if (state[j].rho > 0 && state[j].variance <= p.estimate.variance) continue;
+      state[j] = p.estimate;
+      edges[j].frames = e.frames + 1;
+    }
+  }
+  r.ms.mapping = ms_since(t0);
+
+  // 4. Temporal: epipolar search into the previous frame, fused by EKF.
+  t0 = std::chrono::steady_clock::now();
+  if (have_previous_ && !r.tracking_lost && previous_t_ != frame.t) temporal_update(T, edges, state);
+  r.ms.temporal = ms_since(t0);
+
+  // 5. Stereo: search the right view, fuse by EKF.
+  t0 = std::chrono::steady_clock::now();
+  if (config_.mode == Mode::stereo) stereo_update(right_edges_, edges, state);
+  r.ms.stereo = ms_since(t0);
+  for (std::size_t i = 0; i < edges.size(); ++i)
+    if (state[i].rho > 0) edges[i].rho = state[i].rho, edges[i].sigma = std::sqrt(state[i].variance);
+
+  // 6. Labelling and alarms.
+  t0 = std::chrono::steady_clock::now();
+  std::vector<LabelEdge> label_in;
+  std::vector<std::size_t> which;
+  for (std::size_t i = 0; i < edges.size(); ++i)
+    if (edges[i].rho > 0) {
+      label_in.push_back({edges[i].x, edges[i].y, edges[i].rho, edges[i].sigma, edges[i].frames});
+      which.push_back(i);
+    }
+  const std::vector<bool> obstacle = label_obstacles(label_in, geometry_, config_.volume, config_.labels);
+  double nearest = 1e30;
+  for (std::size_t k = 0; k < which.size(); ++k) {
+    if (!obstacle[k]) continue;
+    DetectedEdge& e = edges[which[k]];
+    e.obstacle = true;
+    ++r.obstacle_edges;
+    nearest = std::min(nearest, geometry_.back_project(e.x, e.y, 1.0 / e.rho).norm());
+  }
+  if (r.obstacle_edges) r.nearest_obstacle_m = nearest;
+  r.vision_alarm = r.obstacle_edges >= config_.labels.alarm_edges;
+  if (sonar_) {
+    for (const SonarReading& s : frame.sonar) sonar_->add(s);
+    r.sonar_alarm = sonar_->alarm();
+  }
+  r.alarm = r.vision_alarm || r.sonar_alarm;
+  r.ms.labelling = ms_since(t0);
+
+  previous_ = edges;
+  std::swap(previous_edges_, left_edges_);
+  previous_t_ = frame.t;
+  have_previous_ = true;
+  r.edges = std::move(edges);
+  r.ms.total = ms_since(start);
+  return r;
+}
+
+}  // namespace thinobs

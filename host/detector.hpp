@@ -1,0 +1,107 @@
+#pragma once
+// The detector a robot's code calls: Detector det(config, geometry);
+// FrameResult r = det.process(frame). No file I/O, no global state.
+//
+// Per frame (paper Fig. 1): edges of both views -> tracking of the last
+// frame's edges onto the new ones (LM with the motion prior) -> propagation of
+// their inverse depths -> stereo search in [u - 2 sigma_u, u + 2 sigma_u]
+// (the whole row for a new edge) fused by EKF -> labelling -> alarms.
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "host/backend.hpp"
+#include "host/edge_threshold.hpp"
+#include "host/labelling.hpp"
+#include "host/motion_prior.hpp"
+#include "host/sonar_alarm.hpp"
+#include "host/tracker.hpp"
+
+namespace thinobs {
+
+enum class Mode { stereo, mono };
+
+struct DetectorConfig {
+  DetectorConfig() { threshold.target_edges = 12000; }  // REBVO's 12,000-16,000 at 640x480
+  Mode mode = Mode::stereo;
+  std::string backend = "ref";
+  EdgeParams edges;
+  ThresholdControl threshold;           // its target_edges is per 640x480 and scaled with the image area
+  SearchParams search;
+  TrackerParams tracker;
+  LabelParams labels;
+  double max_disparity_at_640 = 64;      // stereo search range, scaled with the width
+  double stereo_sigma_px = 0.5;          // disparity noise of one clean stereo match [px]
+  double propagate_match_px = 1.5;       // a propagated edge takes the new edge within this distance
+  double process_sigma = 0.01;           // [1/m] per frame, what the motion model leaves out
+  double mono_initial_rho = 0.5, mono_initial_sigma = 1.0;  // a new edge without stereo [1/m]
+  double min_rho = 0.05, max_rho = 4.0;  // [1/m]: the depths a new edge is searched over (20 m to 0.25 m)
+  double temporal_sigma_px = 0.5;        // position noise of one clean temporal match [px]
+  double min_parallax_px = 1.0;          // a shorter epipolar segment tells nothing
+  Volume volume{-0.30, 0.30, -0.45, 0.27, 0.25, 1.5};
+};
+
+struct StereoInput {
+  Timestamp t = 0;
+  cv::Mat1b left, right;               // rectified grey; right empty in mono mode
+  std::optional<MotionPrior> prior;    // from odometry / IMU; none: constant velocity
+  std::vector<SonarReading> sonar;     // readings since the last frame
+};
+
+struct DetectedEdge {
+  int x = 0, y = 0;
+  float gx = 0, gy = 0;
+  double rho = 0, sigma = 0;  // inverse depth and its standard deviation; rho 0 = none yet
+  int frames = 0;             // t: frames it was matched in
+  bool obstacle = false;
+};
+
+struct StageTimes {
+  double edges = 0, distance = 0, tracking = 0, mapping = 0, temporal = 0, stereo = 0, labelling = 0, total = 0;  // ms
+};
+
+struct FrameResult {
+  Timestamp t = 0;
+  std::vector<DetectedEdge> edges;
+  int obstacle_edges = 0;
+  double nearest_obstacle_m = kNaN;
+  bool vision_alarm = false, sonar_alarm = false, alarm = false;
+  bool tracking_lost = false;
+  Eigen::Isometry3d T_new_previous = Eigen::Isometry3d::Identity();
+  StageTimes ms;
+};
+
+class Detector {
+ public:
+  Detector(const DetectorConfig& config, const RectifiedGeometry& geometry,
+           const std::optional<SonarRing>& sonar_ring = std::nullopt);
+  FrameResult process(const StereoInput& frame);
+  const DetectorConfig& config() const { return config_; }
+
+ private:
+  void stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state);
+  // Epipolar search from the new edges into the previous frame's edge map.
+  void temporal_update(const Eigen::Isometry3d& T_new_previous, std::vector<DetectedEdge>& edges,
+                       std::vector<InverseDepth>& state);
+
+  DetectorConfig config_;
+  RectifiedGeometry geometry_;
+  std::unique_ptr<Backend> backend_;
+  EdgeThreshold threshold_;
+  std::optional<SonarAlarm> sonar_;
+  // The previous frame's edges and their depth state.
+  bool have_previous_ = false;
+  Timestamp previous_t_ = 0;
+  std::vector<DetectedEdge> previous_;
+  Eigen::Isometry3d last_motion_ = Eigen::Isometry3d::Identity();
+  double last_dt_ = 0;
+  // Buffers reused from frame to frame.
+  EdgeMap left_edges_, right_edges_, previous_edges_;
+  DistanceField field_;
+  std::vector<SearchRequest> requests_;
+  std::vector<SearchResult> results_;
+};
+
+}  // namespace thinobs

@@ -1,0 +1,98 @@
+#include "tools/run.hpp"
+
+#include "host/io/results.hpp"
+
+namespace thinobs::cli {
+namespace fs = std::filesystem;
+
+int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const std::function<void(int, int)>& progress) {
+  std::string volume_source = "configuration";
+  if (!opt.volume_from_config && seq.volume()) {
+    opt.config.volume = *seq.volume();
+    volume_source = "gt/volume.yaml";
+  }
+  const RectifiedGeometry& g = seq.geometry();
+  Detector detector(opt.config, g, seq.sonar_ring());
+  const MotionPriorSource priors(g.T_B_C, seq.odometry(), seq.imu(),
+                                 seq.imu_sensor() ? seq.imu_sensor()->T_BS : Eigen::Isometry3d::Identity());
+  ResultsWriter writer(out);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  StageTimes sum;
+  int written = 0, skipped = 0, lost = 0;
+  std::size_t next_sonar = 0;
+  std::optional<Timestamp> previous;
+  for (std::size_t i = 0; i < seq.frame_count(); ++i) {
+    const auto frame = seq.load(i);
+    if (!frame) {
+      ++skipped;
+      continue;
+    }
+    StereoInput in;
+    in.t = frame->t;
+    in.left = frame->left;
+    in.right = frame->right;
+    if (previous) {
+      const MotionPrior p = priors.between(*previous, frame->t);
+      if (p.source != MotionPrior::Source::constant_velocity) in.prior = p;
+    }
+    while (next_sonar < seq.sonar().size() && seq.sonar()[next_sonar].t <= frame->t) in.sonar.push_back(seq.sonar()[next_sonar++]);
+    const FrameResult r = detector.process(in);
+    previous = frame->t;
+
+    cv::Mat1f disparity(g.height, g.width, nan), sigma(g.height, g.width, nan);
+    cv::Mat1b obstacle(g.height, g.width, uchar(0));
+    const double bf = g.baseline * g.fx;
+    for (const DetectedEdge& e : r.edges) {
+      if (!(e.rho > 0)) continue;
+      disparity(e.y, e.x) = static_cast<float>(e.rho * bf);
+      sigma(e.y, e.x) = static_cast<float>(e.sigma * bf);
+      if (e.obstacle) obstacle(e.y, e.x) = 255;
+    }
+    ResultFrame row;
+    row.t = r.t;
+    row.vision_alarm = r.vision_alarm;
+    row.sonar_alarm = r.sonar_alarm;
+    row.alarm = r.alarm;
+    row.n_edges = static_cast<int>(r.edges.size());
+    row.n_obstacle_edges = r.obstacle_edges;
+    row.nearest_obstacle_m = r.nearest_obstacle_m;
+    row.ms = r.ms.total;
+    writer.write(row, disparity, sigma, obstacle,
+                 opt.overlay ? draw_overlay(frame->left, disparity, obstacle, row, opt.config.max_disparity_at_640 * g.width / 640.0)
+                             : cv::Mat());
+    sum.edges += r.ms.edges, sum.distance += r.ms.distance, sum.tracking += r.ms.tracking, sum.stereo += r.ms.stereo;
+    sum.temporal += r.ms.temporal;
+    sum.mapping += r.ms.mapping, sum.labelling += r.ms.labelling, sum.total += r.ms.total;
+    lost += r.tracking_lost;
+    ++written;
+    if (progress) progress(static_cast<int>(i + 1), static_cast<int>(seq.frame_count()));
+  }
+  const double n = std::max(1, written);
+  const auto& v = opt.config.volume;
+  writer.write_summary({
+      {"method", "thinobs"},
+      {"mode", opt.config.mode == Mode::stereo ? "stereo" : "mono"},
+      {"backend", opt.config.backend},
+      {"device", "cpu"},
+      {"sequence", seq.dir().string()},
+      {"frames_written", written},
+      {"frames_skipped", skipped},
+      {"tracking_lost_frames", lost},
+      {"ms_per_frame",
+       {{"edges", sum.edges / n},
+        {"distance", sum.distance / n},
+        {"tracking", sum.tracking / n},
+        {"propagation", sum.mapping / n},
+        {"temporal", sum.temporal / n},
+        {"stereo", sum.stereo / n},
+        {"labelling", sum.labelling / n},
+        {"total", sum.total / n}}},
+      {"fps", sum.total > 0 ? 1000.0 * written / sum.total : 0.0},
+      {"volume",
+       {{"source", volume_source},
+        {"x_min", v.x_min}, {"x_max", v.x_max}, {"y_min", v.y_min}, {"y_max", v.y_max}, {"z_min", v.z_min}, {"z_max", v.z_max}}},
+  });
+  return written;
+}
+
+}  // namespace thinobs::cli
