@@ -44,6 +44,7 @@ add_library(thinobs STATIC
   host/tracker.cpp
   host/labelling.cpp
   host/detector.cpp
+  host/config.cpp
   ref/edges.cpp
   ref/distance.cpp
   ref/search.cpp

@@ -11,6 +11,14 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// An edge only fixes its position across itself: along a search line at an
+// angle to its normal, a position error sigma becomes sigma / |cos(angle)|.
+double aperture_factor(float gx, float gy, double dir_x, double dir_y, double min_cos) {
+  const double n = std::hypot(gx, gy);
+  const double c = std::max(n > 0 ? std::abs(gx * dir_x + gy * dir_y) / n : 0.0, min_cos);
+  return 1.0 / (c * c);
+}
+
 bool same_direction(float ax, float ay, float bx, float by, double max_angle_deg) {
   const double dot = double(ax) * bx + double(ay) * by;
   const double na = std::hypot(ax, ay), nb = std::hypot(bx, by);
@@ -61,7 +69,8 @@ void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& ed
     const SearchResult& s = results_[i];
     if (s.count == 0) continue;
     // Ambiguous matches (several candidates) give a large variance: little weight.
-    const double rho = s.mean_t / bf, var = (s.variance + quantisation) / (bf * bf);
+    const double rho = s.mean_t / bf;
+    const double var = (s.variance + quantisation) * aperture_factor(edges[i].gx, edges[i].gy, 1.0, 0.0, config_.min_aperture_cos) / (bf * bf);
     if (!(rho > 0)) continue;
     state[i] = state[i].rho > 0 ? fuse(state[i], rho, var) : InverseDepth{rho, var};
   }
@@ -124,7 +133,8 @@ void Detector::temporal_update(const Eigen::Isometry3d& T_new_previous, std::vec
     const double h = 1e-4 * std::max(rho, 1e-3);
     const double dt_drho = (t_of(rho + h) - t_of(rho - h)) / (2 * h);
     if (!(std::abs(dt_drho) > 1e-9)) continue;
-    const double var = (r.variance + quantisation) / (dt_drho * dt_drho);
+    const double var =
+        (r.variance + quantisation) * aperture_factor(edges[i].gx, edges[i].gy, s.dir.x(), s.dir.y(), config_.min_aperture_cos) / (dt_drho * dt_drho);
     state[i] = state[i].rho > 0 ? fuse(state[i], rho, var) : InverseDepth{rho, var};
   }
 }

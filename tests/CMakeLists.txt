@@ -19,6 +19,8 @@ add_executable(thinobs_tests
   test_edge_threshold.cpp
   test_tracker.cpp
   test_labelling.cpp
+  test_config.cpp
+  test_detector.cpp
 )
 target_link_libraries(thinobs_tests PRIVATE thinobs_tools GTest::gtest_main)
 target_compile_definitions(thinobs_tests PRIVATE THINOBS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

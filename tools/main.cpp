@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "host/config.hpp"
 #include "host/error.hpp"
 #include "host/io/sensor_yaml.hpp"
 #include "host/io/sequence.hpp"
@@ -140,13 +141,16 @@ int main(int argc, char** argv) {
 
   // run
   auto* run_cmd = app.add_subcommand("run", "run the thin-obstacle detector on a sequence");
-  std::string run_seq, run_out, run_mode = "stereo", run_backend = "ref";
+  std::string run_seq, run_out, run_mode, run_backend, run_config;
   bool run_overlay = false;
   run_cmd->add_option("SEQ", run_seq, "sequence folder")->required();
   run_cmd->add_option("-o,--out", run_out, "results folder")->required();
   run_cmd->add_option("--mode", run_mode, "stereo or mono")->check(CLI::IsMember({"stereo", "mono"}));
   run_cmd->add_option("--backend", run_backend, "data-parallel backend")->check(CLI::IsMember({"ref"}));
   run_cmd->add_flag("--overlay", run_overlay, "write overlay pictures");
+  run_cmd->add_option("--config", run_config, "YAML configuration (see `thinobs config`); the options above override it");
+
+  auto* config_cmd = app.add_subcommand("config", "print the detector's configuration file with every default");
 
   // demo
   auto* demo_cmd = app.add_subcommand("demo", "render a short scene, run the baseline on it, score it, draw pictures");
@@ -193,13 +197,18 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*run_cmd) {
-      const Sequence seq = Sequence::open(run_seq);
       cli::RunOptions o;
-      o.config.mode = run_mode == "mono" ? Mode::mono : Mode::stereo;
-      o.config.backend = run_backend;
+      if (!run_config.empty()) o.volume_from_config = load_config(run_config, o.config);  // before any work
+      if (!run_mode.empty()) o.config.mode = run_mode == "mono" ? Mode::mono : Mode::stereo;
+      if (!run_backend.empty()) o.config.backend = run_backend;
       o.overlay = run_overlay;
+      const Sequence seq = Sequence::open(run_seq);
       const int n = cli::run_detector(seq, run_out, o, cli::progress_line("run"));
       std::cerr << "wrote " << n << " frames to " << run_out << "\n";
+      return 0;
+    }
+    if (*config_cmd) {
+      std::cout << config_yaml(DetectorConfig{});
       return 0;
     }
     if (*demo_cmd) return cli::run_demo(demo_out);

@@ -1,0 +1,142 @@
+#include "host/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <functional>
+#include <sstream>
+#include <variant>
+
+#include "host/error.hpp"
+
+namespace thinobs {
+
+namespace {
+
+struct Entry {
+  const char* section;
+  const char* key;
+  std::variant<double*, int*> value;
+  const char* meaning;
+};
+
+std::vector<Entry> entries(DetectorConfig& c) {
+  return {
+      {"edges", "sigma0", &c.edges.sigma0, "px, the finer Gaussian of the DoG"},
+      {"edges", "sigma_ratio", &c.edges.sigma_ratio, "the coarser Gaussian's sigma over sigma0"},
+      {"edges", "high_threshold", &c.edges.high_threshold, "grey levels/px: strong edge (start value when controlled)"},
+      {"edges", "low_threshold", &c.edges.low_threshold, "grey levels/px: weak edge, kept when linked to a strong one"},
+      {"threshold", "target_edges", &c.threshold.target_edges, "edges per 640x480 frame the thresholds follow (0: fixed)"},
+      {"threshold", "low_over_high", &c.threshold.low_over_high, "the weak threshold as a share of the strong one"},
+      {"threshold", "min_high", &c.threshold.min_high, "lowest strong threshold the controller may set"},
+      {"threshold", "max_high", &c.threshold.max_high, "highest strong threshold the controller may set"},
+      {"threshold", "gain", &c.threshold.gain, "exponent of the correction (count / target)^gain"},
+      {"search", "max_angle_deg", &c.search.max_angle_deg, "gradient directions of a match agree within this"},
+      {"search", "max_magnitude_ratio", &c.search.max_magnitude_ratio, "gradient magnitudes of a match within this factor"},
+      {"tracker", "search_radius_px", &c.tracker.search_radius_px, "a warped edge matches the nearest new edge within this"},
+      {"tracker", "huber_px", &c.tracker.huber_px, "robust weight: quadratic within, linear beyond"},
+      {"tracker", "max_angle_deg", &c.tracker.max_angle_deg, "gradient directions of a tracking match agree within this"},
+      {"tracker", "prior_rotation_sigma", &c.tracker.prior_rotation_sigma, "rad: noise of the prior's rotation (lambda_w = 1/sigma^2)"},
+      {"tracker", "prior_translation_sigma", &c.tracker.prior_translation_sigma, "m: noise of the prior's translation (lambda_v)"},
+      {"tracker", "max_iterations", &c.tracker.max_iterations, "Levenberg-Marquardt iterations at most"},
+      {"tracker", "min_matches", &c.tracker.min_matches, "fewer matched edges: tracking is lost, the map restarts"},
+      {"tracker", "min_match_share", &c.tracker.min_match_share, "or fewer than this share of the tracked edges"},
+      {"mapping", "max_disparity_at_640", &c.max_disparity_at_640, "px: stereo search range at 640 wide, scaled with the width"},
+      {"mapping", "stereo_sigma_px", &c.stereo_sigma_px, "px: disparity noise of one clean stereo match"},
+      {"mapping", "temporal_sigma_px", &c.temporal_sigma_px, "px: position noise of one clean temporal match"},
+      {"mapping", "propagate_match_px", &c.propagate_match_px, "px: a propagated edge takes the new edge within this"},
+      {"mapping", "process_sigma", &c.process_sigma, "1/m per frame: inverse-depth noise the motion model leaves out"},
+      {"mapping", "min_rho", &c.min_rho, "1/m: farthest depth a new edge is searched at (1/min_rho m)"},
+      {"mapping", "max_rho", &c.max_rho, "1/m: nearest depth a new edge is searched at"},
+      {"mapping", "min_parallax_px", &c.min_parallax_px, "px: a shorter epipolar segment gives no observation"},
+      {"mapping", "min_aperture_cos", &c.min_aperture_cos, "a match's variance grows as 1/cos^2 (edge normal to search line), cos >= this"},
+      {"labels", "sigma_th", &c.labels.sigma_th, "1/m: an obstacle edge's inverse-depth sigma is below this"},
+      {"labels", "t_th", &c.labels.t_th, "an obstacle edge was matched in more frames than this"},
+      {"labels", "cnt_l", &c.labels.cnt_l, "filter small components only from this many obstacle edges"},
+      {"labels", "cnt_h", &c.labels.cnt_h, "... up to this many"},
+      {"labels", "n_t", &c.labels.n_t, "px: neighbourhood (L1) of the component filter, its cell size"},
+      {"labels", "min_component", &c.labels.min_component, "obstacle edges a component needs to stay"},
+      {"labels", "alarm_edges", &c.labels.alarm_edges, "vision alarm at this many obstacle edges"},
+      {"volume", "x_min", &c.volume.x_min, "m, left camera frame (x right): the obstacle volume S"},
+      {"volume", "x_max", &c.volume.x_max, "m"},
+      {"volume", "y_min", &c.volume.y_min, "m (y down): top of S"},
+      {"volume", "y_max", &c.volume.y_max, "m: bottom of S, a few cm above the floor"},
+      {"volume", "z_min", &c.volume.z_min, "m (z forward): nearest"},
+      {"volume", "z_max", &c.volume.z_max, "m: farthest"},
+  };
+}
+
+int line_of(const YAML::Node& n) { return n.Mark().line + 1; }
+
+}  // namespace
+
+bool load_config(const std::filesystem::path& file, DetectorConfig& config) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::BadFile&) {
+    throw InputError::at(file, 0, "cannot read configuration");
+  } catch (const YAML::Exception& e) {
+    throw InputError::at(file, e.mark.line + 1, e.msg);
+  }
+  if (root.IsNull()) return false;
+  if (!root.IsMap()) throw InputError::at(file, line_of(root), "expected sections of keys");
+  auto table = entries(config);
+  bool volume = false;
+  for (const auto& section : root) {
+    const std::string name = section.first.as<std::string>();
+    if (name == "mode" || name == "backend") {
+      const std::string v = section.second.as<std::string>();
+      if (name == "mode") {
+        if (v != "stereo" && v != "mono") throw InputError::at(file, line_of(section.second), "mode: stereo or mono");
+        config.mode = v == "mono" ? Mode::mono : Mode::stereo;
+      } else {
+        config.backend = v;
+      }
+      continue;
+    }
+    const bool known = std::any_of(table.begin(), table.end(), [&](const Entry& e) { return name == e.section; });
+    if (!known || !section.second.IsMap())
+      throw InputError::at(file, line_of(section.first), "'" + name + "' is not a section of the configuration");
+    for (const auto& kv : section.second) {
+      const std::string key = kv.first.as<std::string>();
+      auto it = std::find_if(table.begin(), table.end(), [&](const Entry& e) { return name == e.section && key == e.key; });
+      if (it == table.end()) throw InputError::at(file, line_of(kv.first), "unknown parameter " + name + "." + key);
+      try {
+        if (auto* d = std::get_if<double*>(&it->value)) **d = kv.second.as<double>();
+        else **std::get_if<int*>(&it->value) = kv.second.as<int>();
+      } catch (const YAML::Exception&) {
+        throw InputError::at(file, line_of(kv.second), name + "." + key + ": expected a number");
+      }
+      volume = volume || name == "volume";
+    }
+  }
+  const Volume& v = config.volume;
+  if (volume && !(v.x_min < v.x_max && v.y_min < v.y_max && v.z_min < v.z_max))
+    throw InputError::at(file, 0, "volume needs x_min < x_max, y_min < y_max and z_min < z_max");
+  return volume;
+}
+
+std::string config_yaml(const DetectorConfig& config) {
+  DetectorConfig c = config;
+  std::ostringstream out;
+  out << "# thinobs detector configuration: every parameter with its value.\n"
+         "# Pass a file with any subset of it to `thinobs run --config FILE`.\n"
+         "mode: " << (c.mode == Mode::mono ? "mono" : "stereo") << "\nbackend: " << c.backend << "\n";
+  std::string section;
+  for (const Entry& e : entries(c)) {
+    if (section != e.section) {
+      section = e.section;
+      out << "\n" << section << ":" << (section == "volume" ? "  # only when set here; else the sequence's gt/volume.yaml" : "")
+          << "\n";
+    }
+    std::ostringstream v;
+    if (auto* d = std::get_if<double*>(&e.value)) v << **d;
+    else v << **std::get_if<int*>(&e.value);
+    out << "  " << e.key << ": " << v.str() << std::string(std::max<std::size_t>(1, 14 - v.str().size()), ' ') << "# "
+        << e.meaning << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace thinobs

@@ -1,0 +1,49 @@
+#include <gtest/gtest.h>
+
+#include "fixtures.hpp"
+#include "host/config.hpp"
+
+using namespace thinobs;
+
+TEST(Config, DefaultsWrittenOutReadBackTheSame) {
+  const auto dir = test::scratch("config_roundtrip");
+  DetectorConfig c;
+  c.labels.sigma_th = 0.0375;
+  c.tracker.max_iterations = 7;
+  test::write_file(dir / "all.yaml", config_yaml(c));
+  DetectorConfig r;
+  EXPECT_TRUE(load_config(dir / "all.yaml", r)) << "the full file names a volume";
+  EXPECT_EQ(r.labels.sigma_th, 0.0375);
+  EXPECT_EQ(r.tracker.max_iterations, 7);
+  EXPECT_EQ(config_yaml(r), config_yaml(c));
+}
+
+TEST(Config, ASubsetChangesOnlyItsKeys) {
+  const auto dir = test::scratch("config_subset");
+  test::write_file(dir / "some.yaml", "mode: stereo\nlabels:\n  alarm_edges: 40\nedges:\n  sigma0: 1.5\n");
+  DetectorConfig c;
+  EXPECT_FALSE(load_config(dir / "some.yaml", c));
+  EXPECT_EQ(c.labels.alarm_edges, 40);
+  EXPECT_EQ(c.edges.sigma0, 1.5);
+  EXPECT_EQ(c.labels.t_th, DetectorConfig{}.labels.t_th);
+}
+
+TEST(Config, MistakesStopWithFileAndLine) {
+  const auto dir = test::scratch("config_bad");
+  const auto error_of = [&](const std::string& text) {
+    test::write_file(dir / "bad.yaml", text);
+    DetectorConfig c;
+    try {
+      load_config(dir / "bad.yaml", c);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(error_of("labels:\n  sigma_thh: 1\n").find("bad.yaml:2: unknown parameter labels.sigma_thh"), std::string::npos);
+  EXPECT_NE(error_of("labels:\n  t_th: two\n").find("bad.yaml:2"), std::string::npos);
+  EXPECT_NE(error_of("lables:\n  t_th: 2\n").find("bad.yaml:1"), std::string::npos);
+  EXPECT_NE(error_of("mode: sideways\n").find("bad.yaml:1"), std::string::npos);
+  EXPECT_NE(error_of("volume:\n  z_min: 2\n").find("z_min < z_max"), std::string::npos);
+  EXPECT_NE(error_of("labels: [1, 2\n").find("bad.yaml:"), std::string::npos);
+}
