@@ -3,6 +3,9 @@
 // backend is compared with on the same frames.
 #include <benchmark/benchmark.h>
 
+#include <map>
+
+#include "host/detector.hpp"
 #include "tools/baseline/sgbm.hpp"
 #include "tools/synth/render.hpp"
 #include "tools/synth/scenes.hpp"
@@ -66,6 +69,53 @@ BENCHMARK(BM_StereoSGBM)
     ->Args({1280, 720, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// A short stereo sequence of the cable scene, rendered once per size.
+const std::vector<Frame>& sequence(int w, int h) {
+  static std::map<std::pair<int, int>, std::vector<Frame>> cache;
+  auto& frames = cache[{w, h}];
+  if (frames.empty()) {
+    const synth::SceneSpec spec = synth::make_scene("cable", 3, {});
+    const synth::Trajectory path(spec.motion);
+    const auto rig = synth::CameraRig::ground_robot(w, h);
+    for (int i = 0; i < 8; ++i) {
+      const double t = 1.0 + i / 20.0;
+      const auto l = synth::render_view(spec.scene, rig, [&](double s) { return path.T_world_body(s) * rig.T_body_left; }, t, {}, false);
+      const auto r = synth::render_view(spec.scene, rig, [&](double s) { return path.T_world_body(s) * rig.T_body_right(); }, t, {}, false);
+      frames.push_back({synth::expose(l.radiance, 1.6, 1.5, 2 * i), synth::expose(r.radiance, 1.6 * 1.03, 1.5, 2 * i + 1)});
+    }
+  }
+  return frames;
+}
+
+// The whole detector (stereo, ref backend) over the 8 frames; time per frame.
+void BM_DetectorStereoRef(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  const auto& frames = sequence(w, h);
+  const auto rig = synth::CameraRig::ground_robot(w, h);
+  RectifiedGeometry g;
+  g.width = w, g.height = h, g.fx = g.fy = rig.f, g.cx = rig.cx, g.cy = rig.cy, g.baseline = rig.baseline;
+  g.T_B_C = rig.T_body_left;
+  double host_ms = 0, edges = 0;
+  std::int64_t processed = 0;
+  for (auto _ : state) {
+    Detector det(DetectorConfig{}, g);
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      StereoInput in;
+      in.t = static_cast<Timestamp>(i) * 50'000'000;
+      in.left = frames[i].left;
+      in.right = frames[i].right;
+      const FrameResult r = det.process(in);
+      host_ms += r.ms.tracking + r.ms.mapping + r.ms.labelling;
+      edges += static_cast<double>(r.edges.size());
+      ++processed;
+    }
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(processed), benchmark::Counter::kIsRate);
+  state.counters["host_ms"] = host_ms / processed;  // tracking, propagation, labelling
+  state.counters["edges"] = edges / processed;
+}
+BENCHMARK(BM_DetectorStereoRef)->ArgNames({"w", "h"})->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

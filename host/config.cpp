@@ -39,6 +39,7 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"tracker", "prior_rotation_sigma", &c.tracker.prior_rotation_sigma, "rad: noise of the prior's rotation (lambda_w = 1/sigma^2)"},
       {"tracker", "prior_translation_sigma", &c.tracker.prior_translation_sigma, "m: noise of the prior's translation (lambda_v)"},
       {"tracker", "max_iterations", &c.tracker.max_iterations, "Levenberg-Marquardt iterations at most"},
+      {"tracker", "max_edges", &c.tracker.max_edges, "track with at most this many edges, the most certain"},
       {"tracker", "min_matches", &c.tracker.min_matches, "fewer matched edges: tracking is lost, the map restarts"},
       {"tracker", "min_match_share", &c.tracker.min_match_share, "or fewer than this share of the tracked edges"},
       {"mapping", "max_disparity_at_640", &c.max_disparity_at_640, "px: stereo search range at 640 wide, scaled with the width"},

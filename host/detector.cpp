@@ -1,5 +1,6 @@
 #include "host/detector.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -182,6 +183,12 @@ FrameResult Detector::process(const StereoInput& frame) {
     std::vector<TrackedEdge> tracked;
     for (const DetectedEdge& e : previous_)
       if (e.rho > 0) tracked.push_back({Eigen::Vector2d(e.x, e.y), Eigen::Vector2d(e.gx, e.gy), {e.rho, e.sigma * e.sigma}});
+    // The most certain edges carry the pose; more only cost time.
+    if (static_cast<int>(tracked.size()) > config_.tracker.max_edges) {
+      const auto by_sigma = [](const TrackedEdge& a, const TrackedEdge& b) { return a.depth.variance < b.depth.variance; };
+      std::nth_element(tracked.begin(), tracked.begin() + config_.tracker.max_edges, tracked.end(), by_sigma);
+      tracked.resize(config_.tracker.max_edges);
+    }
     const TrackResult tr = track(tracked, left_edges_, field_, geometry_, prior, config_.tracker);
     r.tracking_lost = tr.lost;
     // Lost: start the map afresh rather than carry depths with a wrong pose.

@@ -7,15 +7,16 @@
 #include "tools/baseline/sgbm.hpp"
 #include "tools/eval/evaluate.hpp"
 #include "tools/progress.hpp"
+#include "tools/run.hpp"
 #include "tools/synth/sequence_writer.hpp"
 
 namespace thinobs::cli {
 namespace fs = std::filesystem;
 
 int run_demo(const fs::path& out) {
-  // Until the detector lands, the demo shows the pipeline around it: a
-  // generated sequence with ground truth, the SGBM baseline, its scores.
-  const fs::path seq_dir = out / "sequence", run_dir = out / "sgbm";
+  // A generated sequence with ground truth, the detector and the SGBM baseline
+  // on it, both scored by EVAL.md and drawn in one plot.
+  const fs::path seq_dir = out / "sequence", run_dir = out / "sgbm", det_dir = out / "thinobs";
   synth::SynthOptions o;
   o.scene = "cable";
   o.seed = 7;
@@ -32,16 +33,23 @@ int run_demo(const fs::path& out) {
   so.overlay = true;
   baseline::run_sgbm(seq, run_dir, so, progress_line("  sgbm"));
 
+  std::cout << "Running the thin-obstacle detector (stereo, reference backend) ...\n";
+  RunOptions ro;
+  ro.overlay = true;
+  run_detector(seq, det_dir, ro, progress_line("  thinobs"));
+
   std::cout << "Scoring (EVAL.md) ...\n";
-  const eval::SequenceScore score = eval::evaluate_run(seq_dir, run_dir);
-  const nlohmann::json j = eval::to_json(score);
-  std::ofstream(out / "sgbm_eval.json") << j.dump(2) << "\n";
-  eval::plot(out / "sgbm_curves.png", {{"SGBM", j}}, "thinobs demo: SGBM on a generated cable sequence");
-  std::cout << eval::table({{"sgbm on " + score.name, j}}) << "\n";
+  const nlohmann::json js = eval::to_json(eval::evaluate_run(seq_dir, run_dir));
+  const nlohmann::json jd = eval::to_json(eval::evaluate_run(seq_dir, det_dir));
+  std::ofstream(out / "sgbm_eval.json") << js.dump(2) << "\n";
+  std::ofstream(out / "thinobs_eval.json") << jd.dump(2) << "\n";
+  eval::plot(out / "curves.png", {{"thinobs", jd}, {"SGBM", js}}, "thinobs demo: a generated cable sequence");
+  std::cout << eval::table({{"thinobs", jd}, {"sgbm", js}}) << "\n";
   std::cout << "Sequence:  " << seq_dir.string() << "\n"
-            << "Overlays:  " << (run_dir / "overlay").string() << "\n"
-            << "Scores:    " << (out / "sgbm_eval.json").string() << "\n"
-            << "Plot:      " << (out / "sgbm_curves.png").string() << "\n";
+            << "Overlays:  " << (det_dir / "overlay").string() << " (detector), " << (run_dir / "overlay").string()
+            << " (SGBM)\n"
+            << "Scores:    " << (out / "thinobs_eval.json").string() << ", " << (out / "sgbm_eval.json").string() << "\n"
+            << "Plot:      " << (out / "curves.png").string() << "\n";
   return 0;
 }
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Reproduces every number of docs/RESULTS.md: renders the standard set, runs the
-# SGBM baseline (both modes) on it and on the Middlebury pair, and scores them.
+# SGBM baseline (both modes) and the detector on it and on the Middlebury pair,
+# and scores them.
 # Usage: tools/reproduce_results.sh [WORK_DIR]   (default ./results-work)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,7 +19,17 @@ for mode in sgbm 3way; do
     | tee "$work/eval-$mode.txt"
 done
 
+for seq in "$work"/seqs/*/; do
+  name=$(basename "$seq")
+  [ -f "$work/runs-thinobs/$name/summary.json" ] || "$bin" run "$seq" -o "$work/runs-thinobs/$name"
+done
+"$bin" eval --set "$work/seqs" "$work/runs-thinobs" --json "$work/eval-thinobs.json" --plot "$work/curves-thinobs.png" \
+  | tee "$work/eval-thinobs.txt"
+
 "$bin" import-middlebury tests/data/middlebury-aloe -o "$work/middlebury-aloe"
 "$bin" sgbm "$work/middlebury-aloe" -o "$work/middlebury-aloe-sgbm"
 "$bin" eval "$work/middlebury-aloe" "$work/middlebury-aloe-sgbm" --json "$work/middlebury-sgbm.json" \
   | tee "$work/middlebury-sgbm.txt"
+"$bin" run "$work/middlebury-aloe" -o "$work/middlebury-aloe-thinobs"
+"$bin" eval "$work/middlebury-aloe" "$work/middlebury-aloe-thinobs" --json "$work/middlebury-thinobs.json" \
+  | tee "$work/middlebury-thinobs.txt"
