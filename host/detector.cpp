@@ -175,10 +175,7 @@ FrameResult Detector::process(const StereoInput& frame) {
     if (frame.prior) {
       prior = *frame.prior;
     } else if (last_dt_ > 0) {  // constant velocity
-      const double s = dt / last_dt_;
-      const Eigen::AngleAxisd aa(last_motion_.linear());
-      prior.T_new_current.linear() = Eigen::AngleAxisd(aa.angle() * s, aa.axis()).toRotationMatrix();
-      prior.T_new_current.translation() = last_motion_.translation() * s;
+      prior.T_new_current = scale_motion(last_motion_, dt / last_dt_);
     }
     std::vector<TrackedEdge> tracked;
     for (const DetectedEdge& e : previous_)

@@ -42,6 +42,14 @@ std::optional<Eigen::Matrix3d> integrate_gyro(const std::vector<ImuSample>& imu,
   return R_body_imu * R * R_body_imu.transpose();  // body0 <- body1
 }
 
+Eigen::Isometry3d scale_motion(const Eigen::Isometry3d& T, double s) {
+  const Eigen::AngleAxisd aa(T.linear());
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = Eigen::AngleAxisd(aa.angle() * s, aa.axis()).toRotationMatrix();
+  out.translation() = T.translation() * s;
+  return out;
+}
+
 MotionPriorSource::MotionPriorSource(const Eigen::Isometry3d& T_B_C, std::vector<PoseSample> odometry,
                                      std::vector<ImuSample> imu, const Eigen::Isometry3d& imu_T_BS)
     : T_B_C_(T_B_C), T_C_B_(T_B_C.inverse()), odometry_(std::move(odometry)), imu_(std::move(imu)),
@@ -59,14 +67,7 @@ MotionPrior MotionPriorSource::between(Timestamp current, Timestamp next) const 
   }
   // Constant velocity, scaled to this step's length.
   const double dt = (next - current) * 1e-9;
-  Eigen::Isometry3d cv = Eigen::Isometry3d::Identity();
-  if (last_dt_ > 0) {
-    const double s = dt / last_dt_;
-    const Eigen::AngleAxisd aa(last_.linear());
-    cv.linear() = Eigen::AngleAxisd(aa.angle() * s, aa.axis()).toRotationMatrix();
-    cv.translation() = last_.translation() * s;
-  }
-  p.T_new_current = cv;
+  p.T_new_current = last_dt_ > 0 ? scale_motion(last_, dt / last_dt_) : Eigen::Isometry3d::Identity();
   if (const auto R_b0_b1 = integrate_gyro(imu_, R_body_imu_, current, next)) {
     const Eigen::Matrix3d R_c0_c1 = T_C_B_.linear() * *R_b0_b1 * T_B_C_.linear();
     p.T_new_current.linear() = R_c0_c1.transpose();

@@ -20,6 +20,9 @@ std::optional<Eigen::Isometry3d> interpolate_pose(const std::vector<PoseSample>&
 std::optional<Eigen::Matrix3d> integrate_gyro(const std::vector<ImuSample>& imu, const Eigen::Matrix3d& R_body_imu,
                                               Timestamp t0, Timestamp t1);
 
+// The motion T scaled to a step s times as long (constant velocity): rotation angle and translation times s.
+Eigen::Isometry3d scale_motion(const Eigen::Isometry3d& T, double s);
+
 struct MotionPrior {
   enum class Source { odometry, gyro, constant_velocity };
   Source source = Source::constant_velocity;

@@ -1,15 +1,13 @@
 #include <gtest/gtest.h>
 
+#include "fixtures.hpp"
+
 #include "host/inverse_depth.hpp"
 
 using namespace thinobs;
 
 namespace {
-RectifiedGeometry geometry() {
-  RectifiedGeometry g;
-  g.width = 640, g.height = 480, g.fx = g.fy = 500, g.cx = 319.5, g.cy = 239.5, g.baseline = 0.12;
-  return g;
-}
+RectifiedGeometry geometry() { return test::vga_geometry(); }
 }  // namespace
 
 TEST(InverseDepth, ForwardMotionBringsAPointCloserByHand) {

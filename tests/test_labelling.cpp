@@ -1,17 +1,15 @@
 // Algorithm 1 on a constructed edge list.
 #include <gtest/gtest.h>
 
+#include "fixtures.hpp"
+
 #include "host/labelling.hpp"
 
 using namespace thinobs;
 
 namespace {
 
-RectifiedGeometry geometry() {
-  RectifiedGeometry g;
-  g.width = 640, g.height = 480, g.fx = g.fy = 500, g.cx = 319.5, g.cy = 239.5, g.baseline = 0.12;
-  return g;
-}
+RectifiedGeometry geometry() { return test::vga_geometry(); }
 const Volume kVolume{-0.30, 0.30, -0.45, 0.27, 0.25, 1.5};
 
 LabelEdge at(int x, int y, double depth_m, double sigma = 0.01, int frames = 5) { return {x, y, 1.0 / depth_m, sigma, frames}; }

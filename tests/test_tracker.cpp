@@ -1,6 +1,8 @@
 // LM tracking recovers a known motion from synthetic edges.
 #include <gtest/gtest.h>
 
+#include "fixtures.hpp"
+
 #include <random>
 
 #include "host/backend.hpp"
@@ -10,11 +12,7 @@ using namespace thinobs;
 
 namespace {
 
-RectifiedGeometry geometry() {
-  RectifiedGeometry g;
-  g.width = 640, g.height = 480, g.fx = g.fy = 500, g.cx = 319.5, g.cy = 239.5, g.baseline = 0.12;
-  return g;
-}
+RectifiedGeometry geometry() { return test::vga_geometry(); }
 
 struct Synthetic {
   std::vector<TrackedEdge> current;
