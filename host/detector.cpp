@@ -181,7 +181,7 @@ FrameResult Detector::process(const StereoInput& frame) {
     for (const DetectedEdge& e : previous_)
       if (e.rho > 0) tracked.push_back({Eigen::Vector2d(e.x, e.y), Eigen::Vector2d(e.gx, e.gy), {e.rho, e.sigma * e.sigma}});
     // The most certain edges carry the pose; more only cost time.
-    if (static_cast<int>(tracked.size()) > config_.tracker.max_edges) {
+    if (config_.tracker.max_edges > 0 && static_cast<int>(tracked.size()) > config_.tracker.max_edges) {
       const auto by_sigma = [](const TrackedEdge& a, const TrackedEdge& b) { return a.depth.variance < b.depth.variance; };
       std::nth_element(tracked.begin(), tracked.begin() + config_.tracker.max_edges, tracked.end(), by_sigma);
       tracked.resize(config_.tracker.max_edges);

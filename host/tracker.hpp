@@ -27,7 +27,7 @@ struct TrackerParams {
   double prior_rotation_sigma = 0.01;     // rad: how far the prior's rotation may be off
   double prior_translation_sigma = 0.01;  // m: and its translation
   int max_iterations = 12;
-  int max_edges = 6000;            // track with at most this many edges, the most certain ones
+  int max_edges = 0;               // track with at most this many edges, the most certain ones (0: all)
   int min_matches = 30;            // fewer: tracking is lost
   double min_match_share = 0.2;    // or fewer than this share of the edges
 };

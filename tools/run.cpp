@@ -43,10 +43,11 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     cv::Mat1b obstacle(g.height, g.width, uchar(0));
     const double bf = g.baseline * g.fx;
     for (const DetectedEdge& e : r.edges) {
-      if (!(e.rho > 0)) continue;
+      if (e.obstacle) obstacle(e.y, e.x) = 255;
+      // An edge whose depth is still a guess is not a reconstruction: it stays out of the disparity.
+      if (!(e.rho > 0) || e.sigma * bf > opt.config.output_sigma_px) continue;
       disparity(e.y, e.x) = static_cast<float>(e.rho * bf);
       sigma(e.y, e.x) = static_cast<float>(e.sigma * bf);
-      if (e.obstacle) obstacle(e.y, e.x) = 255;
     }
     ResultFrame row;
     row.t = r.t;
