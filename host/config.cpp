@@ -51,6 +51,7 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"mapping", "max_rho", &c.max_rho, "1/m: nearest depth a new edge is searched at"},
       {"mapping", "min_parallax_px", &c.min_parallax_px, "px: a shorter epipolar segment gives no observation"},
       {"mapping", "min_aperture_cos", &c.min_aperture_cos, "a match's variance grows as 1/cos^2 (edge normal to search line), cos >= this"},
+      {"mapping", "track_sigma_px", &c.track_sigma_px, "px: only edges whose disparity sigma is below this carry the pose"},
       {"mapping", "output_sigma_px", &c.output_sigma_px, "px: edges whose disparity sigma is above this are not written out"},
       {"labels", "sigma_th", &c.labels.sigma_th, "1/m: an obstacle edge's inverse-depth sigma is below this"},
       {"labels", "t_th", &c.labels.t_th, "an obstacle edge was matched in more frames than this"},

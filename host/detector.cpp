@@ -178,8 +178,12 @@ FrameResult Detector::process(const StereoInput& frame) {
       prior.T_new_current = scale_motion(last_motion_, dt / last_dt_);
     }
     std::vector<TrackedEdge> tracked;
+    // Only edges whose depth is known carry the pose: a guessed depth biases the
+    // translation, and over a short step its uncertainty hardly shows in the image.
+    const double bf = geometry_.baseline * geometry_.fx;
     for (const DetectedEdge& e : previous_)
-      if (e.rho > 0) tracked.push_back({Eigen::Vector2d(e.x, e.y), Eigen::Vector2d(e.gx, e.gy), {e.rho, e.sigma * e.sigma}});
+      if (e.rho > 0 && e.sigma * bf < config_.track_sigma_px)
+        tracked.push_back({Eigen::Vector2d(e.x, e.y), Eigen::Vector2d(e.gx, e.gy), {e.rho, e.sigma * e.sigma}});
     // The most certain edges carry the pose; more only cost time.
     if (config_.tracker.max_edges > 0 && static_cast<int>(tracked.size()) > config_.tracker.max_edges) {
       const auto by_sigma = [](const TrackedEdge& a, const TrackedEdge& b) { return a.depth.variance < b.depth.variance; };

@@ -40,6 +40,7 @@ struct DetectorConfig {
   double min_rho = 0.05, max_rho = 4.0;  // [1/m]: the depths a new edge is searched over (20 m to 0.25 m)
   double temporal_sigma_px = 0.5;        // position noise of one clean temporal match [px]
   double min_parallax_px = 1.0;          // a shorter epipolar segment tells nothing
+  double track_sigma_px = 2.0;           // only edges whose disparity sigma is below this carry the pose
   double output_sigma_px = 8.0;          // results carry only edges whose disparity sigma is below this
   double min_aperture_cos = 0.3;         // a match's variance grows as 1/cos^2 of the angle between the
                                          // edge normal and the search line, up to 1/min_aperture_cos^2

@@ -1,6 +1,7 @@
 #include "tools/run.hpp"
 
 #include "host/io/results.hpp"
+#include "host/motion_prior.hpp"
 
 namespace thinobs::cli {
 namespace fs = std::filesystem;
@@ -21,6 +22,13 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
   int written = 0, skipped = 0, lost = 0;
   std::size_t next_sonar = 0;
   std::optional<Timestamp> previous;
+  // Motion against the ground truth, when the sequence has one: per-step
+  // translation error, and the drift of the chained poses at the end.
+  std::vector<PoseSample> truth;
+  for (const auto& g_state : seq.ground_truth()) truth.push_back({g_state.t, g_state.T_world_body});
+  double step_error = 0, travelled = 0;
+  int steps = 0;
+  Eigen::Isometry3d chained = Eigen::Isometry3d::Identity(), chained_truth = Eigen::Isometry3d::Identity();
   for (std::size_t i = 0; i < seq.frame_count(); ++i) {
     const auto frame = seq.load(i);
     if (!frame) {
@@ -37,6 +45,17 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     }
     while (next_sonar < seq.sonar().size() && seq.sonar()[next_sonar].t <= frame->t) in.sonar.push_back(seq.sonar()[next_sonar++]);
     const FrameResult r = detector.process(in);
+    if (previous) {
+      const auto b0 = interpolate_pose(truth, *previous), b1 = interpolate_pose(truth, frame->t);
+      if (b0 && b1) {
+        const Eigen::Isometry3d gt = g.T_B_C.inverse() * b1->inverse() * *b0 * g.T_B_C;  // p_new = gt p_previous
+        step_error += (r.T_new_previous.translation() - gt.translation()).norm();
+        travelled += gt.translation().norm();
+        chained = r.T_new_previous * chained;
+        chained_truth = gt * chained_truth;
+        ++steps;
+      }
+    }
     previous = frame->t;
 
     cv::Mat1f disparity(g.height, g.width, nan), sigma(g.height, g.width, nan);
@@ -89,6 +108,13 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
         {"labelling", sum.labelling / n},
         {"total", sum.total / n}}},
       {"fps", sum.total > 0 ? 1000.0 * written / sum.total : 0.0},
+      {"motion",
+       steps ? nlohmann::json{{"steps", steps},
+                              {"travelled_m", travelled},
+                              {"step_translation_error_share", step_error / travelled},
+                              {"end_drift_m", (chained.inverse().translation() - chained_truth.inverse().translation()).norm()},
+                              {"end_drift_share", (chained.inverse().translation() - chained_truth.inverse().translation()).norm() / travelled}}
+             : nlohmann::json(nullptr)},
       {"volume",
        {{"source", volume_source},
         {"x_min", v.x_min}, {"x_max", v.x_max}, {"y_min", v.y_min}, {"y_max", v.y_max}, {"z_min", v.z_min}, {"z_max", v.z_max}}},
