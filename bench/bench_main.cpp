@@ -92,10 +92,7 @@ const std::vector<Frame>& sequence(int w, int h) {
 void BM_DetectorStereoRef(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
   const auto& frames = sequence(w, h);
-  const auto rig = synth::CameraRig::ground_robot(w, h);
-  RectifiedGeometry g;
-  g.width = w, g.height = h, g.fx = g.fy = rig.f, g.cx = rig.cx, g.cy = rig.cy, g.baseline = rig.baseline;
-  g.T_B_C = rig.T_body_left;
+  const RectifiedGeometry g = synth::CameraRig::ground_robot(w, h).geometry();
   double host_ms = 0, edges = 0;
   std::int64_t processed = 0;
   for (auto _ : state) {

@@ -20,11 +20,6 @@ double aperture_factor(float gx, float gy, double dir_x, double dir_y, double mi
   return 1.0 / (c * c);
 }
 
-bool same_direction(float ax, float ay, float bx, float by, double max_angle_deg) {
-  const double dot = double(ax) * bx + double(ay) * by;
-  const double na = std::hypot(ax, ay), nb = std::hypot(bx, by);
-  return dot > std::cos(max_angle_deg * M_PI / 180.0) * na * nb;
-}
 
 }  // namespace
 
@@ -214,7 +209,7 @@ FrameResult Detector::process(const StereoInput& frame) {
       if (ix < 0 || iy < 0 || ix >= geometry_.width || iy >= geometry_.height) continue;
       if (field_.squared(iy, ix) > radius_sq) continue;
       const int j = field_.nearest(iy, ix);
-      if (j < 0 || !same_direction(e.gx, e.gy, edges[j].gx, edges[j].gy, config_.search.max_angle_deg)) continue;
+      if (j < 0 || !gradients_agree(e.gx, e.gy, edges[j].gx, edges[j].gy, config_.search.max_angle_deg)) continue;
       // Two old edges on one new one: the more certain wins.
       if (state[j].rho > 0 && state[j].variance <= p.estimate.variance) continue;
       state[j] = p.estimate;

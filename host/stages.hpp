@@ -8,6 +8,7 @@
 // Arithmetic is fixed-point wherever a decision is taken (blur, DoG, gradient,
 // thresholds, distances), so that every backend takes the same decisions
 // bit for bit; only the real-valued search statistics carry a tolerance.
+#include <cmath>
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -47,6 +48,13 @@ struct EdgeMap {
   std::vector<EdgePixel> edges;  // in raster order (y, then x)
   int strong = 0;                // how many of them passed the high threshold
 };
+
+// Do two gradients point the same way within max_angle_deg? (host-side checks
+// of tracking and propagation; the search stage has its own, in fixed float steps.)
+inline bool gradients_agree(double ax, double ay, double bx, double by, double max_angle_deg) {
+  const double dot = ax * bx + ay * by;
+  return dot > std::cos(max_angle_deg * 3.14159265358979323846 / 180.0) * std::hypot(ax, ay) * std::hypot(bx, by);
+}
 
 // --- 2. distance -----------------------------------------------------------
 

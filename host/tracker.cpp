@@ -40,7 +40,6 @@ Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges
                  const TrackerParams& p) {
   Normal n;
   const double radius_sq = p.search_radius_px * p.search_radius_px;
-  const double cos_max = std::cos(p.max_angle_deg * M_PI / 180.0);
   const auto huber_cost = [&](double r) {
     const double a = std::abs(r);
     return a <= p.huber_px ? 0.5 * r * r : p.huber_px * (a - 0.5 * p.huber_px);
@@ -60,9 +59,7 @@ Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges
     if (ix >= 0 && iy >= 0 && ix < W && iy < H && field.squared(iy, ix) <= radius_sq) j = field.nearest(iy, ix);
     if (j >= 0) {
       const EdgePixel& q = new_edges.edges[j];
-      const Eigen::Vector2d gq(q.gx, q.gy);
-      const double dot = gq.dot(e.gradient);
-      if (!(dot > cos_max * gq.norm() * e.gradient.norm())) j = -1;
+      if (!gradients_agree(q.gx, q.gy, e.gradient.x(), e.gradient.y(), p.max_angle_deg)) j = -1;
     }
     if (j < 0) {
       n.cost += unmatched_cost;

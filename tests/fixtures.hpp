@@ -14,11 +14,7 @@ namespace thinobs::test {
 inline std::filesystem::path data_dir() { return THINOBS_TEST_DATA; }
 
 // The generator's 640x480 rectified rig: fx = 500, baseline 0.12 m.
-inline RectifiedGeometry vga_geometry() {
-  RectifiedGeometry g;
-  g.width = 640, g.height = 480, g.fx = g.fy = 500, g.cx = 319.5, g.cy = 239.5, g.baseline = 0.12;
-  return g;
-}
+inline RectifiedGeometry vga_geometry() { return synth::CameraRig::ground_robot(640, 480).geometry(); }
 
 // A fresh empty folder under the test's temporary directory.
 inline std::filesystem::path scratch(const std::string& name) {

@@ -29,6 +29,13 @@ Eigen::Isometry3d CameraRig::T_body_right() const {
   return T_body_left * Eigen::Translation3d(baseline, 0, 0);
 }
 
+RectifiedGeometry CameraRig::geometry() const {
+  RectifiedGeometry g;
+  g.width = width, g.height = height, g.fx = g.fy = f, g.cx = cx, g.cy = cy, g.baseline = baseline;
+  g.T_B_C = T_body_left;
+  return g;
+}
+
 namespace {
 
 constexpr int kTile = 16;

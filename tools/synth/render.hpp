@@ -6,6 +6,7 @@
 #include <functional>
 #include <opencv2/core.hpp>
 
+#include "host/types.hpp"
 #include "tools/synth/scene.hpp"
 
 namespace thinobs::synth {
@@ -22,6 +23,8 @@ struct CameraRig {
   // `height` metres above the floor.
   static CameraRig ground_robot(int width, int height, double camera_height = 0.30);
   Eigen::Isometry3d T_body_right() const;
+  // What the sequence reader gives for this rig (it is already rectified).
+  RectifiedGeometry geometry() const;
 };
 
 struct RenderOptions {
