@@ -104,3 +104,17 @@ TEST(Tracker, TooFewMatchesIsLost) {
   EXPECT_TRUE(r.lost);
   EXPECT_TRUE(track({}, s.next, s.field, geometry(), prior, {}).lost) << "no edges at all";
 }
+
+TEST(Tracker, DenseEdgeMapsDoNotPullTheMotionShort) {
+  // 12,000 edges, as many as a 640x480 frame gives: nearest-edge matching stays unbiased.
+  const Eigen::Isometry3d truth = motion(0.024, 0.0, 0.1, 0.0);
+  const Synthetic s = make_scene(truth, 12000, 1);
+  MotionPrior prior;
+  prior.T_new_current = motion(0.0244, 0.0, 0.0, 0.0);
+  TrackerParams p;
+  p.prior_rotation_sigma = 0.05;
+  p.prior_translation_sigma = 0.05;
+  const TrackResult r = track(s.current, s.next, s.field, geometry(), prior, p);
+  EXPECT_FALSE(r.lost);
+  EXPECT_LT((r.T_new_current.translation() - truth.translation()).norm(), 0.002);
+}
