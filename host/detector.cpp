@@ -166,12 +166,13 @@ FrameResult Detector::process(const StereoInput& frame) {
   bool propagate_depths = false;
   if (have_previous_) {
     const double dt = (frame.t - previous_t_) * 1e-9;
-    MotionPrior prior;
-    if (frame.prior) {
-      prior = *frame.prior;
-    } else if (last_dt_ > 0) {  // constant velocity
-      prior.T_new_current = scale_motion(last_motion_, dt / last_dt_);
-    }
+    // What the prior does not measure comes from constant velocity: all of it
+    // without a prior, the translation with a gyro-only one.
+    const Eigen::Isometry3d constant_velocity =
+        last_dt_ > 0 ? scale_motion(last_motion_, dt / last_dt_) : Eigen::Isometry3d::Identity();
+    MotionPrior prior = frame.prior.value_or(MotionPrior{});
+    if (prior.source == MotionPrior::Source::constant_velocity) prior.T_new_current = constant_velocity;
+    if (prior.source == MotionPrior::Source::gyro) prior.T_new_current.translation() = constant_velocity.translation();
     std::vector<TrackedEdge> tracked;
     // Only edges whose depth is known carry the pose: a guessed depth biases the
     // translation, and over a short step its uncertainty hardly shows in the image.

@@ -44,13 +44,13 @@ struct DetectorConfig {
   double output_sigma_px = 8.0;          // results carry only edges whose disparity sigma is below this
   double min_aperture_cos = 0.3;         // a match's variance grows as 1/cos^2 of the angle between the
                                          // edge normal and the search line, up to 1/min_aperture_cos^2
-  Volume volume{-0.30, 0.30, -0.45, 0.27, 0.25, 1.5};
+  Volume volume = ground_robot_volume();
 };
 
 struct StereoInput {
   Timestamp t = 0;
   cv::Mat1b left, right;               // rectified grey; right empty in mono mode
-  std::optional<MotionPrior> prior;    // from odometry / IMU; none: constant velocity
+  std::optional<MotionPrior> prior;    // from odometry / IMU (MotionPriorSource); what it lacks: constant velocity
   std::vector<SonarReading> sonar;     // readings since the last frame
 };
 

@@ -29,9 +29,10 @@ std::optional<Eigen::Matrix3d> integrate_gyro(const std::vector<ImuSample>& imu,
     return Eigen::Vector3d((1 - s) * a.gyro + s * b.gyro);
   };
   // Steps at every sample inside (t0, t1), plus the two ends.
+  const auto after = [](Timestamp v, const ImuSample& s) { return v < s.t; };
   std::vector<Timestamp> ts{t0};
-  for (const auto& s : imu)
-    if (s.t > t0 && s.t < t1) ts.push_back(s.t);
+  for (auto it = std::upper_bound(imu.begin(), imu.end(), t0, after); it != imu.end() && it->t < t1; ++it)
+    ts.push_back(it->t);
   ts.push_back(t1);
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // imu0 <- imu(t)
   for (std::size_t k = 0; k + 1 < ts.size(); ++k) {
@@ -65,20 +66,12 @@ MotionPrior MotionPriorSource::between(Timestamp current, Timestamp next) const 
     p.source = MotionPrior::Source::odometry;
     return p;
   }
-  // Constant velocity, scaled to this step's length.
-  const double dt = (next - current) * 1e-9;
-  p.T_new_current = last_dt_ > 0 ? scale_motion(last_, dt / last_dt_) : Eigen::Isometry3d::Identity();
   if (const auto R_b0_b1 = integrate_gyro(imu_, R_body_imu_, current, next)) {
     const Eigen::Matrix3d R_c0_c1 = T_C_B_.linear() * *R_b0_b1 * T_B_C_.linear();
     p.T_new_current.linear() = R_c0_c1.transpose();
     p.source = MotionPrior::Source::gyro;
   }
   return p;
-}
-
-void MotionPriorSource::set_last_motion(const Eigen::Isometry3d& T_new_current, double dt_s) {
-  last_ = T_new_current;
-  last_dt_ = dt_s;
 }
 
 }  // namespace thinobs

@@ -4,7 +4,8 @@
 // a point p_c of the current frame is p_n = R p_c + v in the new frame.
 //
 // Sources, best first: odom0 (metric, through T_BS), else the gyro of imu0 for
-// the rotation with the last translation kept, else constant velocity.
+// the rotation only, else nothing. The detector, which remembers the motion it
+// tracked, fills in what is missing by constant velocity.
 #include <optional>
 #include <vector>
 
@@ -24,7 +25,11 @@ std::optional<Eigen::Matrix3d> integrate_gyro(const std::vector<ImuSample>& imu,
 Eigen::Isometry3d scale_motion(const Eigen::Isometry3d& T, double s);
 
 struct MotionPrior {
-  enum class Source { odometry, gyro, constant_velocity };
+  enum class Source {
+    odometry,          // the whole motion
+    gyro,              // the rotation; the translation is to be filled in
+    constant_velocity  // nothing measured: all of it is to be filled in
+  };
   Source source = Source::constant_velocity;
   Eigen::Isometry3d T_new_current = Eigen::Isometry3d::Identity();  // p_new = T * p_current
   bool metric() const { return source == Source::odometry; }
@@ -37,8 +42,6 @@ class MotionPriorSource {
                     const Eigen::Isometry3d& imu_T_BS);
 
   MotionPrior between(Timestamp current, Timestamp next) const;
-  // What the tracker estimated for the last step: constant velocity uses it.
-  void set_last_motion(const Eigen::Isometry3d& T_new_current, double dt_s);
   bool has_odometry() const { return !odometry_.empty(); }
 
  private:
@@ -46,8 +49,6 @@ class MotionPriorSource {
   std::vector<PoseSample> odometry_;
   std::vector<ImuSample> imu_;
   Eigen::Matrix3d R_body_imu_;
-  Eigen::Isometry3d last_ = Eigen::Isometry3d::Identity();
-  double last_dt_ = 0;
 };
 
 }  // namespace thinobs

@@ -88,6 +88,14 @@ struct Volume {
   Volume grown(double m) const { return {x_min - m, x_max + m, y_min - m, y_max + m, z_min - m, z_max + m}; }
 };
 
+// The volume S of a small ground robot whose camera sits `camera_height` above
+// the floor: 0.6 m wide, from 3 cm above the floor to 0.75 m, from 0.25 m to
+// 1.5 m ahead. The generator writes it into gt/volume.yaml; it is the
+// detector's and the baseline's default.
+inline Volume ground_robot_volume(double camera_height = 0.30) {
+  return Volume{-0.30, 0.30, -(0.75 - camera_height), camera_height - 0.03, 0.25, 1.5};
+}
+
 // One row of gt/frames.csv.
 struct GroundTruthFrame {
   Timestamp t = 0;

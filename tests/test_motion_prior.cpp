@@ -64,13 +64,14 @@ TEST(MotionPrior, GyroGivesTheRotationWithoutOdometry) {
 }
 
 TEST(MotionPrior, ConstantVelocityScalesTheLastMotion) {
-  MotionPriorSource src(Eigen::Isometry3d::Identity(), {}, {}, Eigen::Isometry3d::Identity());
+  // Without odometry or IMU the source measures nothing; the detector scales its last motion.
+  const MotionPriorSource src(Eigen::Isometry3d::Identity(), {}, {}, Eigen::Isometry3d::Identity());
+  const MotionPrior p = src.between(0, 100'000'000);
+  EXPECT_EQ(p.source, MotionPrior::Source::constant_velocity);
   Eigen::Isometry3d last = Eigen::Isometry3d::Identity();
   last.translation() = Eigen::Vector3d(0, 0, -0.02);
   last.linear() = Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  src.set_last_motion(last, 0.05);
-  const MotionPrior p = src.between(0, 100'000'000);  // twice as long a step
-  EXPECT_EQ(p.source, MotionPrior::Source::constant_velocity);
-  EXPECT_TRUE(p.T_new_current.translation().isApprox(Eigen::Vector3d(0, 0, -0.04)));
-  EXPECT_NEAR(Eigen::AngleAxisd(p.T_new_current.linear()).angle(), 0.02, 1e-12);
+  const Eigen::Isometry3d cv = scale_motion(last, 0.1 / 0.05);  // twice as long a step
+  EXPECT_TRUE(cv.translation().isApprox(Eigen::Vector3d(0, 0, -0.04)));
+  EXPECT_NEAR(Eigen::AngleAxisd(cv.linear()).angle(), 0.02, 1e-12);
 }

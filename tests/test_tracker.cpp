@@ -57,6 +57,16 @@ Eigen::Isometry3d motion(double forward, double lateral, double yaw_deg, double 
   return T;
 }
 
+// Tracks s from a prior of the given motion; prior_sigma 0 keeps the defaults.
+TrackResult track_from(const Synthetic& s, const Eigen::Isometry3d& prior_motion, double prior_sigma = 0) {
+  MotionPrior prior;
+  prior.source = MotionPrior::Source::odometry;
+  prior.T_new_current = prior_motion;
+  TrackerParams p;
+  if (prior_sigma > 0) p.prior_rotation_sigma = p.prior_translation_sigma = prior_sigma;
+  return track(s.current, s.next, s.field, geometry(), prior, p);
+}
+
 double rotation_error_deg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180 / M_PI;
 }
@@ -66,13 +76,8 @@ double rotation_error_deg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b
 TEST(Tracker, RecoversAKnownMotionFromAnOffPrior) {
   const Eigen::Isometry3d truth = motion(0.03, 0.008, 0.6, -0.3);
   const Synthetic s = make_scene(truth, 900, 1);
-  MotionPrior prior;
-  prior.source = MotionPrior::Source::odometry;
-  prior.T_new_current = motion(0.027, 0.0, 0.4, 0.0);  // a wheel-odometry-like prior, a little off
-  TrackerParams p;
-  p.prior_rotation_sigma = 0.05;  // weak priors: the edges decide
-  p.prior_translation_sigma = 0.05;
-  const TrackResult r = track(s.current, s.next, s.field, geometry(), prior, p);
+  // A wheel-odometry-like prior, a little off, and weak: the edges decide.
+  const TrackResult r = track_from(s, motion(0.027, 0.0, 0.4, 0.0), 0.05);
   EXPECT_FALSE(r.lost);
   EXPECT_GT(r.matches, 0.9 * s.current.size());
   EXPECT_LT(rotation_error_deg(r.T_new_current, truth), 0.03);
@@ -88,7 +93,7 @@ TEST(Tracker, StrongPriorsHoldThePoseAtThePrior) {
   MotionPrior prior;
   prior.T_new_current = motion(0.02, 0.0, 0.5, 0.0);
   TrackerParams p;
-  p.prior_translation_sigma = 1e-5;
+  p.prior_translation_sigma = 1e-5;  // the rotation's prior stays at its default
   const TrackResult r = track(s.current, s.next, s.field, geometry(), prior, p);
   EXPECT_NEAR(r.T_new_current.translation().z(), -0.02, 5e-4) << "lambda_v large: v stays at v0";
 }
@@ -96,7 +101,7 @@ TEST(Tracker, StrongPriorsHoldThePoseAtThePrior) {
 TEST(Tracker, TooFewMatchesIsLost) {
   const Eigen::Isometry3d truth = motion(0.03, 0.0, 0.0, 0.0);
   Synthetic s = make_scene(truth, 900, 3);
-  // The new frame shows something else entirely: the edges moved 40 px, beyond the search radius.
+  // The new frame shows something else: the edges moved 12-33 px sideways, beyond the 10 px search radius.
   const Synthetic other = make_scene(motion(0.03, 0.1, 0.0, 0.0), 900, 3);
   MotionPrior prior;
   prior.T_new_current = truth;
@@ -109,12 +114,7 @@ TEST(Tracker, DenseEdgeMapsDoNotPullTheMotionShort) {
   // 12,000 edges, as many as a 640x480 frame gives: nearest-edge matching stays unbiased.
   const Eigen::Isometry3d truth = motion(0.024, 0.0, 0.1, 0.0);
   const Synthetic s = make_scene(truth, 12000, 1);
-  MotionPrior prior;
-  prior.T_new_current = motion(0.0244, 0.0, 0.0, 0.0);
-  TrackerParams p;
-  p.prior_rotation_sigma = 0.05;
-  p.prior_translation_sigma = 0.05;
-  const TrackResult r = track(s.current, s.next, s.field, geometry(), prior, p);
+  const TrackResult r = track_from(s, motion(0.0244, 0.0, 0.0, 0.0), 0.05);
   EXPECT_FALSE(r.lost);
   EXPECT_LT((r.T_new_current.translation() - truth.translation()).norm(), 0.002);
 }

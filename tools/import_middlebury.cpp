@@ -6,7 +6,6 @@
 #include "host/io/csv.hpp"
 #include "host/io/pfm.hpp"
 #include "host/io/sensor_yaml.hpp"
-#include "tools/synth/scenes.hpp"
 
 namespace thinobs {
 namespace fs = std::filesystem;
@@ -57,7 +56,7 @@ void import_middlebury(const MiddleburyImport& in, const fs::path& out) {
   gt.convertTo(disparity, CV_32F);  // value = disparity in pixels, 0 = unknown
   pfm::write(out / "gt" / "disparity" / (std::to_string(t) + ".pfm"), disparity);
   cv::imwrite((out / "gt" / "obstacle" / name).string(), cv::Mat1b(gt.size(), uchar(0)));  // no obstacle mask
-  yaml::write_volume(out / "gt" / "volume.yaml", synth::default_volume());
+  yaml::write_volume(out / "gt" / "volume.yaml", ground_robot_volume());
 }
 
 }  // namespace thinobs

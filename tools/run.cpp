@@ -39,10 +39,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     in.t = frame->t;
     in.left = frame->left;
     in.right = frame->right;
-    if (previous) {
-      const MotionPrior p = priors.between(*previous, frame->t);
-      if (p.source != MotionPrior::Source::constant_velocity) in.prior = p;
-    }
+    if (previous) in.prior = priors.between(*previous, frame->t);
     while (next_sonar < seq.sonar().size() && seq.sonar()[next_sonar].t <= frame->t) in.sonar.push_back(seq.sonar()[next_sonar++]);
     const FrameResult r = detector.process(in);
     if (previous) {
@@ -88,7 +85,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(seq.frame_count()));
   }
   const double n = std::max(1, written);
-  const auto& v = opt.config.volume;
+  const double end_drift = (chained.inverse().translation() - chained_truth.inverse().translation()).norm();
   writer.write_summary({
       {"method", "thinobs"},
       {"mode", opt.config.mode == Mode::stereo ? "stereo" : "mono"},
@@ -112,12 +109,10 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
        steps ? nlohmann::json{{"steps", steps},
                               {"travelled_m", travelled},
                               {"step_translation_error_share", step_error / travelled},
-                              {"end_drift_m", (chained.inverse().translation() - chained_truth.inverse().translation()).norm()},
-                              {"end_drift_share", (chained.inverse().translation() - chained_truth.inverse().translation()).norm() / travelled}}
+                              {"end_drift_m", end_drift},
+                              {"end_drift_share", end_drift / travelled}}
              : nlohmann::json(nullptr)},
-      {"volume",
-       {{"source", volume_source},
-        {"x_min", v.x_min}, {"x_max", v.x_max}, {"y_min", v.y_min}, {"y_max", v.y_max}, {"z_min", v.z_min}, {"z_max", v.z_max}}},
+      {"volume", volume_json(opt.config.volume, volume_source)},
   });
   return written;
 }

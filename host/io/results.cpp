@@ -47,6 +47,11 @@ void ResultsWriter::write_summary(const nlohmann::json& summary) const {
   fs::rename(tmp, out_ / "summary.json");  // never a half-written summary
 }
 
+nlohmann::json volume_json(const Volume& v, const std::string& source) {
+  return {{"source", source}, {"x_min", v.x_min}, {"x_max", v.x_max}, {"y_min", v.y_min},
+          {"y_max", v.y_max}, {"z_min", v.z_min}, {"z_max", v.z_max}};
+}
+
 cv::Mat draw_overlay(const cv::Mat& left_grey, const cv::Mat& disparity, const cv::Mat& obstacle,
                      const ResultFrame& frame, double max_disparity) {
   cv::Mat bgr;

@@ -27,6 +27,9 @@ class ResultsWriter {
   csv::Writer frames_;
 };
 
+// The volume S a run used and where it came from, for summary.json.
+nlohmann::json volume_json(const Volume& v, const std::string& source);
+
 // Where a run keeps the files of frame t.
 struct ResultFiles {
   std::filesystem::path dir;

@@ -5,7 +5,6 @@
 
 #include "host/io/results.hpp"
 #include "host/sonar_alarm.hpp"
-#include "tools/synth/scenes.hpp"
 
 namespace thinobs::baseline {
 
@@ -54,7 +53,7 @@ int run_sgbm(const Sequence& seq, const std::filesystem::path& out, const SgbmOp
   Volume volume;
   if (opt.volume) volume = *opt.volume;
   else if (seq.volume()) volume = *seq.volume(), volume_source = "gt/volume.yaml";
-  else volume = synth::default_volume(), volume_source = "default (the generator's)";
+  else volume = ground_robot_volume(), volume_source = "default (the ground robot's, as the generator writes it)";
 
   std::optional<SonarAlarm> sonar;
   if (seq.sonar_ring()) sonar.emplace(*seq.sonar_ring(), volume, g.T_B_C.inverse());
@@ -109,14 +108,7 @@ int run_sgbm(const Sequence& seq, const std::filesystem::path& out, const SgbmOp
         {"speckle_window", sgbm->getSpeckleWindowSize()},
         {"speckle_range", sgbm->getSpeckleRange()},
         {"min_obstacle_pixels", min_pixels}}},
-      {"volume",
-       {{"source", volume_source},
-        {"x_min", volume.x_min},
-        {"x_max", volume.x_max},
-        {"y_min", volume.y_min},
-        {"y_max", volume.y_max},
-        {"z_min", volume.z_min},
-        {"z_max", volume.z_max}}},
+      {"volume", volume_json(volume, volume_source)},
       {"sonar", sonar.has_value()},
       {"backend", "opencv"},
       {"device", "cpu"}};

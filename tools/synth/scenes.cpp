@@ -270,8 +270,5 @@ SceneSpec make_scene(const std::string& kind, std::uint64_t seed, const SceneVar
   return b.spec;
 }
 
-Volume default_volume(double camera_height) {
-  return Volume{-0.30, 0.30, -(0.75 - camera_height), camera_height - 0.03, 0.25, 1.5};
-}
 
 }  // namespace thinobs::synth

@@ -38,9 +38,5 @@ const std::vector<SceneKind>& scene_kinds();
 // Throws std::invalid_argument for an unknown kind.
 SceneSpec make_scene(const std::string& kind, std::uint64_t seed, const SceneVariant& variant);
 
-// The obstacle volume S the generator writes into gt/volume.yaml, for a
-// camera `camera_height` above the floor: 0.6 m wide, from 3 cm above the floor
-// to 0.75 m, from 0.25 m to 1.5 m ahead.
-Volume default_volume(double camera_height = 0.30);
 
 }  // namespace thinobs::synth

@@ -100,7 +100,7 @@ int write_sequence(const SynthOptions& opt, const fs::path& out, const Progress&
   spec.motion.duration_s = (frames - 1) / kFrameRate;
   const Trajectory path(spec.motion);
   const CameraRig rig = CameraRig::ground_robot(opt.width, opt.height);
-  const Volume volume = default_volume(rig.T_body_left.translation().z());
+  const Volume volume = ground_robot_volume(rig.T_body_left.translation().z());
   const double t_end = spec.motion.duration_s;
 
   const fs::path mav = out / "mav0";
