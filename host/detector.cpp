@@ -33,13 +33,11 @@ Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geomet
       }()) {
   if (config_.mode == Mode::stereo && !(geometry_.baseline > 0))
     throw std::invalid_argument("stereo mode needs a stereo pair (the geometry has no baseline)");
-  if (config_.mode == Mode::mono)
-    throw std::invalid_argument("mono mode is not implemented yet (issue 3 is in progress): use --mode stereo");
   if (sonar_ring) sonar_.emplace(*sonar_ring, config_.volume, geometry_.T_B_C.inverse());
 }
 
 void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state) {
-  const double bf = geometry_.baseline * geometry_.fx;
+  const double bf = geometry_.disparity_scale();
   const double max_disparity = config_.max_disparity_at_640 * geometry_.width / 640.0;
   requests_.resize(edges.size());
   for (std::size_t i = 0; i < edges.size(); ++i) {
@@ -72,11 +70,11 @@ void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& ed
   }
 }
 
-void Detector::temporal_update(const Eigen::Isometry3d& T_new_previous, std::vector<DetectedEdge>& edges,
-                               std::vector<InverseDepth>& state) {
-  // A new edge at inverse depth rho lies in the previous frame at pi(a + rho b),
-  // a = R' m, b = v' with (R', v') = previous <- new: a segment of the epipolar line.
-  const Eigen::Isometry3d T = T_new_previous.inverse();
+void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& T_new_earlier,
+                               std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state) {
+  // A new edge at inverse depth rho lies in the earlier frame at pi(a + rho b),
+  // a = R' m, b = v' with (R', v') = earlier <- new: a segment of the epipolar line.
+  const Eigen::Isometry3d T = T_new_earlier.inverse();
   const RectifiedGeometry& g = geometry_;
   const auto project = [&](const Eigen::Vector3d& X) { return Eigen::Vector2d(g.fx * X.x() / X.z() + g.cx, g.fy * X.y() / X.z() + g.cy); };
   struct Segment {
@@ -111,7 +109,7 @@ void Detector::temporal_update(const Eigen::Isometry3d& T_new_previous, std::vec
     segments[i] = s;
     which.push_back(i);
   }
-  backend_->search(previous_edges_, requests_, config_.search, results_);
+  backend_->search(earlier, requests_, config_.search, results_);
   const double quantisation = config_.temporal_sigma_px * config_.temporal_sigma_px;
   for (std::size_t k = 0; k < which.size(); ++k) {
     const SearchResult& r = results_[k];
@@ -131,7 +129,12 @@ void Detector::temporal_update(const Eigen::Isometry3d& T_new_previous, std::vec
     if (!(std::abs(dt_drho) > 1e-9)) continue;
     const double var =
         (r.variance + quantisation) * aperture_factor(edges[i].gx, edges[i].gy, s.dir.x(), s.dir.y(), config_.min_aperture_cos) / (dt_drho * dt_drho);
-    state[i] = state[i].rho > 0 ? fuse(state[i], rho, var) : InverseDepth{rho, var};
+    // A new edge: stereo has no prior to fuse with; mono starts from a vague guess.
+    const InverseDepth prior = state[i].rho > 0 ? state[i]
+                               : config_.mode == Mode::mono
+                                   ? InverseDepth{config_.mono_initial_rho, config_.mono_initial_sigma * config_.mono_initial_sigma}
+                                   : InverseDepth{0, 0};
+    state[i] = prior.rho > 0 ? fuse(prior, rho, var) : InverseDepth{rho, var};
   }
 }
 
@@ -176,9 +179,10 @@ FrameResult Detector::process(const StereoInput& frame) {
     std::vector<TrackedEdge> tracked;
     // Only edges whose depth is known carry the pose: a guessed depth biases the
     // translation, and over a short step its uncertainty hardly shows in the image.
-    const double bf = geometry_.baseline * geometry_.fx;
+    const double max_sigma =
+        config_.mode == Mode::stereo ? config_.track_sigma_px / geometry_.disparity_scale() : config_.mono_track_sigma;
     for (const DetectedEdge& e : previous_)
-      if (e.rho > 0 && e.sigma * bf < config_.track_sigma_px)
+      if (e.rho > 0 && e.sigma < max_sigma)
         tracked.push_back({Eigen::Vector2d(e.x, e.y), Eigen::Vector2d(e.gx, e.gy), {e.rho, e.sigma * e.sigma}});
     // The most certain edges carry the pose; more only cost time.
     if (config_.tracker.max_edges > 0 && static_cast<int>(tracked.size()) > config_.tracker.max_edges) {
@@ -186,11 +190,21 @@ FrameResult Detector::process(const StereoInput& frame) {
       std::nth_element(tracked.begin(), tracked.begin() + config_.tracker.max_edges, tracked.end(), by_sigma);
       tracked.resize(config_.tracker.max_edges);
     }
-    const TrackResult tr = track(tracked, left_edges_, field_, geometry_, prior, config_.tracker);
-    r.tracking_lost = tr.lost;
-    // Lost: start the map afresh rather than carry depths with a wrong pose.
-    T = tr.lost ? prior.T_new_current : tr.T_new_current;
-    propagate_depths = !tr.lost;
+    if (config_.mode == Mode::mono && static_cast<int>(tracked.size()) < config_.tracker.min_matches) {
+      // Mono without a map that could carry the pose (the start, or tracking
+      // switched off by mono.track_sigma 0): the metric prior is the motion.
+      T = prior.T_new_current;
+      propagate_depths = true;
+    } else {
+      TrackerParams params = config_.tracker;
+      if (config_.mode == Mode::mono) params.effective_edges = config_.mono_effective_edges;
+      const TrackResult tr = track(tracked, left_edges_, field_, geometry_, prior, params);
+      r.tracking_lost = tr.lost;
+      // Lost: stereo starts the map afresh rather than carry depths with a wrong
+      // pose; mono, which could not, carries them with the prior.
+      T = tr.lost ? prior.T_new_current : tr.T_new_current;
+      propagate_depths = !tr.lost || config_.mode == Mode::mono;
+    }
     last_motion_ = T;
     last_dt_ = dt;
   }
@@ -221,7 +235,15 @@ FrameResult Detector::process(const StereoInput& frame) {
 
   // 4. Temporal: epipolar search into the previous frame, fused by EKF.
   t0 = std::chrono::steady_clock::now();
-  if (have_previous_ && !r.tracking_lost && previous_t_ != frame.t) temporal_update(T, edges, state);
+  // Without tracking, stereo restarts the map from the right view; mono has only
+  // the temporal search, with the (metric) prior as the motion.
+  const bool pose_usable = !r.tracking_lost || config_.mode == Mode::mono;
+  const Eigen::Isometry3d T_new_start = past_.empty() ? T : T * past_.back().T_frame_start;
+  if (have_previous_ && pose_usable && previous_t_ != frame.t) {
+    // Mono looks further back: forward motion gives one frame little parallax.
+    const PastFrame& earlier = past_.front();
+    temporal_update(earlier.edges, T_new_start * earlier.T_frame_start.inverse(), edges, state);
+  }
   r.ms.temporal = ms_since(t0);
 
   // 5. Stereo: search the right view, fuse by EKF.
@@ -259,7 +281,15 @@ FrameResult Detector::process(const StereoInput& frame) {
   r.ms.labelling = ms_since(t0);
 
   previous_ = edges;
-  std::swap(previous_edges_, left_edges_);
+  const std::size_t keep = config_.mode == Mode::mono ? std::max(1, config_.mono_temporal_frames) : 1;
+  PastFrame now;
+  if (past_.size() >= keep) {  // recycle the oldest buffers
+    now = std::move(past_.front());
+    past_.pop_front();
+  }
+  std::swap(now.edges, left_edges_);
+  now.T_frame_start = T_new_start;
+  past_.push_back(std::move(now));
   previous_t_ = frame.t;
   have_previous_ = true;
   r.edges = std::move(edges);

@@ -7,6 +7,7 @@
 // their inverse depths -> stereo search in [u - 2 sigma_u, u + 2 sigma_u]
 // (the whole row for a new edge) fused by EKF -> labelling -> alarms.
 #include <chrono>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -36,7 +37,15 @@ struct DetectorConfig {
   double stereo_sigma_px = 0.5;          // disparity noise of one clean stereo match [px]
   double propagate_match_px = 1.5;       // a propagated edge takes the new edge within this distance
   double process_sigma = 0.01;           // [1/m] per frame, what the motion model leaves out
-  double mono_initial_rho = 0.5, mono_initial_sigma = 1.0;  // a new edge without stereo [1/m]
+  double mono_initial_rho = 0.5, mono_initial_sigma = 1.0;  // mono: a new edge's prior [1/m], fused with its first observation
+  // Mono: only edges whose inverse-depth sigma [1/m] is below this carry the
+  // pose (0: none, the odometry is the motion), and their term counts as this
+  // many independent matches (tracker.effective_edges in stereo): under forward
+  // motion one camera's depths stay vague, so the odometry carries the pose and
+  // the edges only nudge it (measured in RESULTS.md).
+  double mono_track_sigma = 0.05;
+  int mono_effective_edges = 1;
+  int mono_temporal_frames = 10;         // mono: the temporal search looks this many frames back (stereo: 1, the paper's)
   double min_rho = 0.05, max_rho = 4.0;  // [1/m]: the depths a new edge is searched over (20 m to 0.25 m)
   double temporal_sigma_px = 0.5;        // position noise of one clean temporal match [px]
   double min_parallax_px = 1.0;          // a shorter epipolar segment tells nothing
@@ -86,8 +95,8 @@ class Detector {
 
  private:
   void stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state);
-  // Epipolar search from the new edges into the previous frame's edge map.
-  void temporal_update(const Eigen::Isometry3d& T_new_previous, std::vector<DetectedEdge>& edges,
+  // Epipolar search from the new edges into an earlier frame's edge map.
+  void temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& T_new_earlier, std::vector<DetectedEdge>& edges,
                        std::vector<InverseDepth>& state);
 
   DetectorConfig config_;
@@ -101,8 +110,15 @@ class Detector {
   std::vector<DetectedEdge> previous_;
   Eigen::Isometry3d last_motion_ = Eigen::Isometry3d::Identity();
   double last_dt_ = 0;
+  // The last frames' edge maps (newest last) for the temporal search, each
+  // with its pose in a frame fixed at the start (p_frame = T_frame_start p_start).
+  struct PastFrame {
+    EdgeMap edges;
+    Eigen::Isometry3d T_frame_start = Eigen::Isometry3d::Identity();
+  };
+  std::deque<PastFrame> past_;
   // Buffers reused from frame to frame.
-  EdgeMap left_edges_, right_edges_, previous_edges_;
+  EdgeMap left_edges_, right_edges_;
   DistanceField field_;
   std::vector<SearchRequest> requests_;
   std::vector<SearchResult> results_;

@@ -32,7 +32,7 @@ Propagated propagate(const Eigen::Vector2d& pixel, const InverseDepth& d, const 
 InverseDepth fuse(const InverseDepth& prior, double measurement, double measurement_variance);
 
 // Stereo: rho = u / (B f) and sigma_u = B f sigma (paper Section 3.2).
-inline double disparity_of(double rho, const RectifiedGeometry& g) { return rho * g.baseline * g.fx; }
-inline double inverse_depth_of(double disparity, const RectifiedGeometry& g) { return disparity / (g.baseline * g.fx); }
+inline double disparity_of(double rho, const RectifiedGeometry& g) { return rho * g.disparity_scale(); }
+inline double inverse_depth_of(double disparity, const RectifiedGeometry& g) { return disparity / g.disparity_scale(); }
 
 }  // namespace thinobs

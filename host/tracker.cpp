@@ -86,11 +86,17 @@ Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges
     ++n.matches;
     n.sum_sq += r * r;
   }
+  if (p.effective_edges > 0 && static_cast<int>(edges.size()) > p.effective_edges) {
+    const double share = static_cast<double>(p.effective_edges) / static_cast<double>(edges.size());
+    n.H *= share, n.b *= share, n.cost *= share;
+  }
   // Eq. 2's priors, each weighted by its noise.
   const Eigen::Vector3d rw = log_rotation(T.linear() * prior.T_new_current.linear().transpose());
   const Eigen::Vector3d rv = T.translation() - prior.T_new_current.translation();
-  const double lw = 1.0 / (p.prior_rotation_sigma * p.prior_rotation_sigma);
-  const double lv = 1.0 / (p.prior_translation_sigma * p.prior_translation_sigma);
+  using Source = MotionPrior::Source;
+  const double sw = prior.source == Source::constant_velocity ? p.guess_rotation_sigma : p.prior_rotation_sigma;
+  const double sv = prior.source == Source::odometry ? p.prior_translation_sigma : p.guess_translation_sigma;
+  const double lw = 1.0 / (sw * sw), lv = 1.0 / (sv * sv);
   Eigen::Matrix<double, 6, 6> Jprior = Mat6::Zero();
   Jprior.topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity();
   Jprior.bottomLeftCorner<3, 3>() = -skew(T.translation());

@@ -24,8 +24,15 @@ struct TrackerParams {
   double search_radius_px = 10;    // a warped edge matches the nearest new edge within this distance
   double huber_px = 2;             // robust weight: quadratic within, linear beyond
   double max_angle_deg = 45;       // gradient directions of a match agree within this
-  double prior_rotation_sigma = 0.01;     // rad: how far the prior's rotation may be off
-  double prior_translation_sigma = 0.01;  // m: and its translation
+  // Noise of Eq. 2's priors per frame: what odometry or a gyro measured, and
+  // what constant velocity only guesses (lambda = 1 / sigma^2).
+  double prior_rotation_sigma = 0.002;    // rad: a measured rotation (odometry, gyro)
+  double prior_translation_sigma = 0.002; // m: a measured translation (odometry)
+  double guess_rotation_sigma = 0.02;     // rad: a constant-velocity rotation
+  double guess_translation_sigma = 0.02;  // m: a constant-velocity translation
+  // Neighbouring edges' errors are not independent (one blur, one texture):
+  // the edge term counts as at most this many independent matches (0: no limit).
+  int effective_edges = 100;
   int max_iterations = 12;
   int max_edges = 0;               // track with at most this many edges, the most certain ones (0: all)
   int min_matches = 30;            // fewer: tracking is lost

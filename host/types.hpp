@@ -31,7 +31,10 @@ struct RectifiedGeometry {
   double baseline = 0;  // metres; disparity u = baseline * fx * inverse_depth
   Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();  // body <- rectified left camera
 
-  double disparity_to_depth(double disparity) const { return baseline * fx / disparity; }
+  // B * f of DATA.md's u = B * f * d; a camera without a partner writes the
+  // disparity of a 1 m baseline (f * d) so that its results stay readable.
+  double disparity_scale() const { return baseline > 0 ? baseline * fx : fx; }
+  double disparity_to_depth(double disparity) const { return disparity_scale() / disparity; }
   // Back-projection of pixel (x, y) at depth z into the rectified left camera frame.
   Eigen::Vector3d back_project(double x, double y, double z) const {
     return {(x - cx) * z / fx, (y - cy) * z / fy, z};

@@ -26,18 +26,25 @@ inline std::filesystem::path scratch(const std::string& name) {
 
 // A generated sequence, rendered once and kept on disk for every test process
 // of this build of the test binary (ctest runs each test in its own process).
-inline std::filesystem::path generated(const std::string& scene, int frames, int width = 320, int height = 240,
-                                       std::uint64_t seed = 5, bool imu_noise = true) {
+// `key` names the options: callers give each setting its own.
+inline std::filesystem::path generated(const synth::SynthOptions& o, const std::string& key) {
   namespace fs = std::filesystem;
   const auto built = fs::last_write_time("/proc/self/exe").time_since_epoch().count();
   const fs::path cache = fs::path(::testing::TempDir()) / ("thinobs_sequences_" + std::to_string(built));
-  const std::string key = scene + "_" + std::to_string(frames) + "_" + std::to_string(width) + "x" +
-                          std::to_string(height) + "_" + std::to_string(seed) + (imu_noise ? "" : "_ideal");
   const fs::path dir = cache / key;
   if (fs::exists(dir)) return dir;
   // Render beside, then rename: a process never sees a half-written sequence.
   const fs::path tmp = cache / (key + ".tmp" + std::to_string(::getpid()));
   fs::remove_all(tmp);
+  synth::write_sequence(o, tmp);
+  std::error_code ec;
+  fs::rename(tmp, dir, ec);
+  if (ec) fs::remove_all(tmp);  // another process was first; its copy is the same
+  return dir;
+}
+
+inline std::filesystem::path generated(const std::string& scene, int frames, int width = 320, int height = 240,
+                                       std::uint64_t seed = 5, bool imu_noise = true) {
   synth::SynthOptions o;
   o.scene = scene;
   o.seed = seed;
@@ -45,11 +52,8 @@ inline std::filesystem::path generated(const std::string& scene, int frames, int
   o.height = height;
   o.frames = frames;
   o.imu_noise = imu_noise;
-  synth::write_sequence(o, tmp);
-  std::error_code ec;
-  fs::rename(tmp, dir, ec);
-  if (ec) fs::remove_all(tmp);  // another process was first; its copy is the same
-  return dir;
+  return generated(o, scene + "_" + std::to_string(frames) + "_" + std::to_string(width) + "x" + std::to_string(height) +
+                          "_" + std::to_string(seed) + (imu_noise ? "" : "_ideal"));
 }
 
 // Copies a folder tree (for tests that break a copy of a sequence).

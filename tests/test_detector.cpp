@@ -9,9 +9,10 @@
 using namespace thinobs;
 namespace fs = std::filesystem;
 
-TEST(Detector, PoleGetsAccurateDepthsAndAnAlarmBeforeItIsReached) {
-  // A 12 mm dark pole: vertical edges, which stereo and forward motion both see well.
-  const fs::path seq_dir = test::scratch("det_pole_seq");
+namespace {
+
+// A 12 mm dark pole ahead: vertical edges, which stereo and forward motion both see well.
+fs::path pole_sequence() {
   synth::SynthOptions o;
   o.scene = "pole";
   o.seed = 14;
@@ -19,7 +20,13 @@ TEST(Detector, PoleGetsAccurateDepthsAndAnAlarmBeforeItIsReached) {
   o.variant.speed = 0.45;
   o.variant.thickness_mm = 12;
   o.variant.contrast = synth::Contrast::dark;
-  synth::write_sequence(o, seq_dir);
+  return test::generated(o, "pole_12mm_dark_320x240_14");
+}
+
+}  // namespace
+
+TEST(Detector, PoleGetsAccurateDepthsAndAnAlarmBeforeItIsReached) {
+  const fs::path seq_dir = pole_sequence();
   const Sequence seq = Sequence::open(seq_dir);
   const fs::path out = test::scratch("det_pole_run");
   EXPECT_EQ(cli::run_detector(seq, out, {}), static_cast<int>(seq.frame_count()));
@@ -35,12 +42,39 @@ TEST(Detector, PoleGetsAccurateDepthsAndAnAlarmBeforeItIsReached) {
   EXPECT_TRUE(fs::exists(out / "summary.json"));
 }
 
+TEST(Detector, MonoWithOdometryAlarmsBeforeThePole) {
+  // One camera: depths from the temporal search alone, metric through odom0.
+  const fs::path seq_dir = pole_sequence();
+  const Sequence seq = Sequence::open(seq_dir);
+  const fs::path out = test::scratch("det_pole_mono_run");
+  cli::RunOptions mono;
+  mono.config.mode = Mode::mono;
+  EXPECT_EQ(cli::run_detector(seq, out, mono), static_cast<int>(seq.frame_count()));
+  const auto j = eval::to_json(eval::evaluate_run(seq_dir, out));
+  EXPECT_EQ(j["alarms"]["collisions"].get<int>(), 0) << j.dump();
+  ASSERT_FALSE(j["alarms"]["first_alarm_m"].is_null());
+  EXPECT_GT(j["alarms"]["first_alarm_m"].get<double>(), seq.volume()->z_min);
+  // Depths from motion alone are vaguer than stereo's, but what it labels is right.
+  EXPECT_GT(j["labels"]["precision"].get<double>(), 0.8);
+  EXPECT_LT(j["depth"]["background"]["median"].get<double>(), 1.5);
+}
+
+TEST(Detector, MonoRefusesASequenceWithoutOdometry) {
+  // The EuRoC excerpt has an IMU but no odom0: no metric scale for one camera.
+  const Sequence seq = Sequence::open(test::data_dir() / "euroc-v1-01-excerpt");
+  cli::RunOptions mono;
+  mono.config.mode = Mode::mono;
+  try {
+    cli::run_detector(seq, test::scratch("det_mono_refused"), mono);
+    FAIL() << "mono mode ran without odometry";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("odom0"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(test::scratch("det_mono_refused") / "frames.csv")) << "refused before any work";
+}
+
 TEST(Detector, RefusesWhatItCannotDo) {
   RectifiedGeometry mono;
   mono.width = 64, mono.height = 48, mono.fx = mono.fy = 50, mono.cx = 31.5, mono.cy = 23.5;
   EXPECT_THROW(Detector(DetectorConfig{}, mono), std::invalid_argument) << "stereo mode without a baseline";
-  DetectorConfig m;
-  m.mode = Mode::mono;
-  mono.baseline = 0.1;
-  EXPECT_THROW(Detector(m, mono), std::invalid_argument) << "mono mode is not there yet";
 }

@@ -50,4 +50,8 @@ TEST(InverseDepth, DisparityConversionsFollowUEqualsBfd) {
   const RectifiedGeometry g = geometry();
   EXPECT_NEAR(disparity_of(0.5, g), 30.0, 1e-12);  // 0.12 * 500 * 0.5
   EXPECT_NEAR(inverse_depth_of(30.0, g), 0.5, 1e-12);
+  RectifiedGeometry mono = g;
+  mono.baseline = 0;  // one camera: the disparity of a 1 m baseline
+  EXPECT_NEAR(disparity_of(0.5, mono), 250.0, 1e-12);
+  EXPECT_NEAR(mono.disparity_to_depth(250.0), 2.0, 1e-12);
 }

@@ -91,11 +91,24 @@ TEST(Tracker, StrongPriorsHoldThePoseAtThePrior) {
   const Eigen::Isometry3d truth = motion(0.03, 0.0, 0.5, 0.0);
   const Synthetic s = make_scene(truth, 900, 2);
   MotionPrior prior;
+  prior.source = MotionPrior::Source::odometry;
   prior.T_new_current = motion(0.02, 0.0, 0.5, 0.0);
   TrackerParams p;
   p.prior_translation_sigma = 1e-5;  // the rotation's prior stays at its default
   const TrackResult r = track(s.current, s.next, s.field, geometry(), prior, p);
   EXPECT_NEAR(r.T_new_current.translation().z(), -0.02, 5e-4) << "lambda_v large: v stays at v0";
+  // The same numbers as a constant-velocity guess: its own, weaker noise applies.
+  prior.source = MotionPrior::Source::constant_velocity;
+  const TrackResult guessed = track(s.current, s.next, s.field, geometry(), prior, p);
+  EXPECT_NEAR(guessed.T_new_current.translation().z(), -0.03, 2e-3) << "a guess gives way to the edges";
+  // Edge information capped at one independent match: a measured prior of 2 mm wins.
+  prior.source = MotionPrior::Source::odometry;
+  p.prior_translation_sigma = 0.002;
+  p.effective_edges = 1;
+  EXPECT_NEAR(track(s.current, s.next, s.field, geometry(), prior, p).T_new_current.translation().z(), -0.02, 2e-3);
+  p.effective_edges = 0;
+  EXPECT_NEAR(track(s.current, s.next, s.field, geometry(), prior, p).T_new_current.translation().z(), -0.03, 2e-3)
+      << "900 independent edges outweigh it";
 }
 
 TEST(Tracker, TooFewMatchesIsLost) {

@@ -13,6 +13,13 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     volume_source = "gt/volume.yaml";
   }
   const RectifiedGeometry& g = seq.geometry();
+  // Mono has no scale of its own: it takes it from the odometry. An IMU alone
+  // would need its accelerations integrated, which drift within seconds.
+  if (opt.config.mode == Mode::mono && seq.odometry().size() < 2)
+    throw InputError::at(seq.dir() / "mav0" / "odom0" / "data.csv", 0,
+                         "mono mode needs odometry for its metric scale (none in this sequence): use --mode stereo");
+  if (opt.config.mode == Mode::stereo && !seq.stereo())
+    throw InputError::at(seq.dir() / "mav0" / "cam1", 0, "stereo mode needs the right camera (none in this sequence): use --mode mono");
   Detector detector(opt.config, g, seq.sonar_ring());
   const MotionPriorSource priors(g.T_B_C, seq.odometry(), seq.imu(),
                                  seq.imu_sensor() ? seq.imu_sensor()->T_BS : Eigen::Isometry3d::Identity());
@@ -38,7 +45,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     StereoInput in;
     in.t = frame->t;
     in.left = frame->left;
-    in.right = frame->right;
+    if (opt.config.mode == Mode::stereo) in.right = frame->right;
     if (previous) in.prior = priors.between(*previous, frame->t);
     while (next_sonar < seq.sonar().size() && seq.sonar()[next_sonar].t <= frame->t) in.sonar.push_back(seq.sonar()[next_sonar++]);
     const FrameResult r = detector.process(in);
@@ -57,7 +64,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
 
     cv::Mat1f disparity(g.height, g.width, nan), sigma(g.height, g.width, nan);
     cv::Mat1b obstacle(g.height, g.width, uchar(0));
-    const double bf = g.baseline * g.fx;
+    const double bf = g.disparity_scale();
     for (const DetectedEdge& e : r.edges) {
       if (e.obstacle) obstacle(e.y, e.x) = 255;
       // An edge whose depth is still a guess is not a reconstruction: it stays out of the disparity.
