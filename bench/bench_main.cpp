@@ -18,6 +18,7 @@ namespace {
 
 struct Frame {
   cv::Mat1b left, right;
+  Eigen::Isometry3d T_world_left = Eigen::Isometry3d::Identity();
 };
 
 // A rendered stereo frame of the cable scene at the given size.
@@ -82,26 +83,32 @@ const std::vector<Frame>& sequence(int w, int h) {
       const double t = 1.0 + i / 20.0;
       const auto l = synth::render_view(spec.scene, rig, [&](double s) { return path.T_world_body(s) * rig.T_body_left; }, t, {}, false);
       const auto r = synth::render_view(spec.scene, rig, [&](double s) { return path.T_world_body(s) * rig.T_body_right(); }, t, {}, false);
-      frames.push_back({synth::expose(l.radiance, 1.6, 1.5, 2 * i), synth::expose(r.radiance, 1.6 * 1.03, 1.5, 2 * i + 1)});
+      frames.push_back({synth::expose(l.radiance, 1.6, 1.5, 2 * i), synth::expose(r.radiance, 1.6 * 1.03, 1.5, 2 * i + 1),
+                        path.T_world_body(t) * rig.T_body_left});
     }
   }
   return frames;
 }
 
-// The whole detector (stereo, ref backend) over the 8 frames; time per frame.
-void BM_DetectorStereoRef(benchmark::State& state) {
+// The whole detector (ref backend) over the 8 frames; time per frame. Mono
+// gets the true motion as its odometry prior, as odom0 would give it.
+void BM_DetectorRef(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
   const auto& frames = sequence(w, h);
   const RectifiedGeometry g = synth::CameraRig::ground_robot(w, h).geometry();
+  DetectorConfig config;
+  config.mode = state.range(2) ? Mode::mono : Mode::stereo;
   double host_ms = 0, edges = 0;
   std::int64_t processed = 0;
   for (auto _ : state) {
-    Detector det(DetectorConfig{}, g);
+    Detector det(config, g);
     for (std::size_t i = 0; i < frames.size(); ++i) {
       StereoInput in;
       in.t = static_cast<Timestamp>(i) * 50'000'000;
       in.left = frames[i].left;
-      in.right = frames[i].right;
+      if (config.mode == Mode::stereo) in.right = frames[i].right;
+      if (i > 0 && config.mode == Mode::mono)
+        in.prior = MotionPrior{MotionPrior::Source::odometry, frames[i].T_world_left.inverse() * frames[i - 1].T_world_left};
       const FrameResult r = det.process(in);
       host_ms += r.ms.tracking + r.ms.mapping + r.ms.labelling;
       edges += static_cast<double>(r.edges.size());
@@ -112,7 +119,14 @@ void BM_DetectorStereoRef(benchmark::State& state) {
   state.counters["host_ms"] = host_ms / processed;  // tracking, propagation, labelling
   state.counters["edges"] = edges / processed;
 }
-BENCHMARK(BM_DetectorStereoRef)->ArgNames({"w", "h"})->Args({640, 480})->Args({1280, 720})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DetectorRef)
+    ->ArgNames({"w", "h", "mono"})
+    ->Args({640, 480, 0})
+    ->Args({1280, 720, 0})
+    ->Args({640, 480, 1})
+    ->Args({1280, 720, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -15,7 +15,10 @@ struct LabelParams {
   int cnt_l = 20, cnt_h = 4000;  // filter small components only between these counts
   int n_t = 4;             // neighbourhood: L1 distance under n_t, on an image shrunk by n_t
   int min_component = 12;  // obstacle pixels a component needs to stay
-  int alarm_edges = 15;    // vision alarm at this many obstacle edges
+  // Vision alarm at this many obstacle edges: a wrongly placed patch of floor
+  // or wall texture had up to 19 on the standard set, at 320 as at 640 wide,
+  // while a thin obstacle inside S spans 100 px and more even at 320 wide.
+  int alarm_edges = 30;
 };
 
 struct LabelEdge {

@@ -42,6 +42,25 @@ TEST(Detector, PoleGetsAccurateDepthsAndAnAlarmBeforeItIsReached) {
   EXPECT_TRUE(fs::exists(out / "summary.json"));
 }
 
+TEST(Detector, NoAlarmInTheObstacleFreeCorridor) {
+  // Walls, floor, boxes along the sides, nothing thin ahead: every alarm would be false.
+  const fs::path seq_dir = test::generated("corridor", 60);
+  const Sequence seq = Sequence::open(seq_dir);
+  const fs::path out = test::scratch("det_corridor_run");
+  EXPECT_EQ(cli::run_detector(seq, out, {}), static_cast<int>(seq.frame_count()));
+  // Stricter than EVAL.md's false-alarm rate, which leaves out frames with
+  // walls nearer than z_max + 0.25 m: no vision alarm while nothing is in S.
+  const auto results = csv::read_result_frames(out / "frames.csv", stderr_reporter());
+  ASSERT_EQ(results.size(), seq.gt_frames().size());
+  int empty = 0;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (seq.gt_frames()[i].anything_in_volume) continue;
+    ++empty;
+    EXPECT_FALSE(results[i].vision_alarm) << "frame " << i << ": " << results[i].n_obstacle_edges << " obstacle edges";
+  }
+  EXPECT_GT(empty, 40);
+}
+
 TEST(Detector, MonoWithOdometryAlarmsBeforeThePole) {
   // One camera: depths from the temporal search alone, metric through odom0.
   const fs::path seq_dir = pole_sequence();

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Reproduces every number of docs/RESULTS.md: renders the standard set, runs the
-# SGBM baseline (both modes) and the detector on it and on the Middlebury pair,
+# SGBM baseline (both modes) and the detector (stereo and mono) on it and on the Middlebury pair,
 # and scores them.
 # Usage: tools/reproduce_results.sh [WORK_DIR]   (default ./results-work)
 set -euo pipefail
@@ -19,12 +19,16 @@ for mode in sgbm 3way; do
     | tee "$work/eval-$mode.txt"
 done
 
-for seq in "$work"/seqs/*/; do
-  name=$(basename "$seq")
-  [ -f "$work/runs-thinobs/$name/summary.json" ] || "$bin" run "$seq" -o "$work/runs-thinobs/$name"
+for mode in stereo mono; do
+  runs=runs-thinobs
+  [ "$mode" = mono ] && runs=runs-mono
+  for seq in "$work"/seqs/*/; do
+    name=$(basename "$seq")
+    [ -f "$work/$runs/$name/summary.json" ] || "$bin" run "$seq" -o "$work/$runs/$name" --mode "$mode"
+  done
+  "$bin" eval --set "$work/seqs" "$work/$runs" --json "$work/eval-$runs.json" --plot "$work/curves-$runs.png" \
+    | tee "$work/eval-$runs.txt"
 done
-"$bin" eval --set "$work/seqs" "$work/runs-thinobs" --json "$work/eval-thinobs.json" --plot "$work/curves-thinobs.png" \
-  | tee "$work/eval-thinobs.txt"
 
 "$bin" import-middlebury tests/data/middlebury-aloe -o "$work/middlebury-aloe"
 "$bin" sgbm "$work/middlebury-aloe" -o "$work/middlebury-aloe-sgbm"
