@@ -6,6 +6,9 @@
 #include <random>
 
 #include "host/backend.hpp"
+#include "host/io/pfm.hpp"
+#include "host/io/sequence.hpp"
+#include "host/motion_prior.hpp"
 #include "host/tracker.hpp"
 
 using namespace thinobs;
@@ -130,4 +133,44 @@ TEST(Tracker, DenseEdgeMapsDoNotPullTheMotionShort) {
   const TrackResult r = track_from(s, motion(0.0244, 0.0, 0.0, 0.0), 0.05);
   EXPECT_FALSE(r.lost);
   EXPECT_LT((r.T_new_current.translation() - truth.translation()).norm(), 0.002);
+}
+
+TEST(Tracker, TrueDepthsOnRenderedFramesGiveTheForwardMotion) {
+  // Real edges of rendered frames, each given its ground-truth depth: what is
+  // left is the matching's own error, a few percent either way (1.02 here,
+  // 0.97 on the 12 mm pole of test_detector; docs/RESULTS.md); more than 5 %
+  // would be a new bias.
+  const Sequence seq = Sequence::open(test::generated("pole", 40));
+  const RectifiedGeometry& g = seq.geometry();
+  const auto backend = make_backend("ref");
+  const EdgePlan plan = edge_plan(EdgeParams{});
+  std::vector<PoseSample> truth;
+  for (const auto& s : seq.ground_truth()) truth.push_back({s.t, s.T_world_body});
+  const MotionPriorSource priors(g.T_B_C, seq.odometry(), seq.imu(), seq.imu_sensor()->T_BS);
+  TrackerParams edges_decide;  // the edges alone, every one counted, weak priors
+  edges_decide.effective_edges = 0;
+  edges_decide.prior_rotation_sigma = edges_decide.prior_translation_sigma = 0.01;
+  double along = 0;
+  int steps = 0;
+  for (std::size_t i = 0; i + 1 < seq.frame_count(); i += 3) {
+    const auto f0 = seq.load(i), f1 = seq.load(i + 1);
+    ASSERT_TRUE(f0 && f1);
+    EdgeMap e0, e1;
+    DistanceField field;
+    backend->edges(f0->left, plan, e0);
+    backend->edges(f1->left, plan, e1);
+    backend->distance(e1, field);
+    const cv::Mat1f gt = pfm::read(seq.dir() / "gt" / "disparity" / (std::to_string(f0->t) + ".pfm"));
+    std::vector<TrackedEdge> edges;
+    for (const EdgePixel& e : e0.edges)
+      if (gt(e.y, e.x) > 0) edges.push_back({{double(e.x), double(e.y)}, {e.gx, e.gy}, {gt(e.y, e.x) / g.disparity_scale(), 1e-8}});
+    const TrackResult r = track(edges, e1, field, g, priors.between(f0->t, f1->t), edges_decide);
+    ASSERT_FALSE(r.lost) << "frame " << i;
+    const Eigen::Isometry3d T = g.T_B_C.inverse() * interpolate_pose(truth, f1->t)->inverse() * *interpolate_pose(truth, f0->t) * g.T_B_C;
+    along += r.T_new_current.translation().dot(T.translation()) / T.translation().squaredNorm();
+    ++steps;
+  }
+  along /= steps;
+  std::cout << "tracked / true translation along the motion: " << along << " (" << steps << " frame pairs)\n";
+  EXPECT_NEAR(along, 1.0, 0.05);
 }
