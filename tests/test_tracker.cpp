@@ -137,9 +137,8 @@ TEST(Tracker, DenseEdgeMapsDoNotPullTheMotionShort) {
 
 TEST(Tracker, TrueDepthsOnRenderedFramesGiveTheForwardMotion) {
   // Real edges of rendered frames, each given its ground-truth depth: what is
-  // left is the matching's own error, a few percent either way (1.02 here,
-  // 0.97 on the 12 mm pole of test_detector; docs/RESULTS.md); more than 5 %
-  // would be a new bias.
+  // left is the matching's own error, a few percent (1.02 here;
+  // docs/RESULTS.md); more than 5 % would be a new bias.
   const Sequence seq = Sequence::open(test::generated("pole", 40));
   const RectifiedGeometry& g = seq.geometry();
   const auto backend = make_backend("ref");
