@@ -20,7 +20,6 @@ double aperture_factor(float gx, float gy, double dir_x, double dir_y, double mi
   return 1.0 / (c * c);
 }
 
-
 }  // namespace
 
 Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geometry,
@@ -42,8 +41,8 @@ void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& ed
   requests_.resize(edges.size());
   for (std::size_t i = 0; i < edges.size(); ++i) {
     SearchRequest& q = requests_[i];
-    q.origin_x = static_cast<float>(edges[i].x);
-    q.origin_y = static_cast<float>(edges[i].y);
+    q.origin_x = edges[i].sx;
+    q.origin_y = edges[i].sy;
     q.dir_x = -1;  // the right view sees a point at x - u
     q.dir_y = 0;
     q.gx = edges[i].gx;
@@ -86,7 +85,7 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
   std::vector<std::size_t> which;
   requests_.clear();
   for (std::size_t i = 0; i < edges.size(); ++i) {
-    const Eigen::Vector3d m((edges[i].x - g.cx) / g.fx, (edges[i].y - g.cy) / g.fy, 1.0);
+    const Eigen::Vector3d m((edges[i].sx - g.cx) / g.fx, (edges[i].sy - g.cy) / g.fy, 1.0);
     Segment s{T.linear() * m, T.translation(), config_.min_rho, config_.max_rho, {}, {}};
     if (state[i].rho > 0) {
       const double sd = std::sqrt(state[i].variance);
@@ -160,7 +159,7 @@ FrameResult Detector::process(const StereoInput& frame) {
   std::vector<InverseDepth> state(edges.size(), InverseDepth{0, 0});
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const EdgePixel& e = left_edges_.edges[i];
-    edges[i].x = e.x, edges[i].y = e.y, edges[i].gx = e.gx, edges[i].gy = e.gy;
+    edges[i].x = e.x, edges[i].y = e.y, edges[i].sx = e.sx, edges[i].sy = e.sy, edges[i].gx = e.gx, edges[i].gy = e.gy;
   }
 
   // 2. Tracking of the previous frame's edges, started at the prior.
@@ -183,7 +182,7 @@ FrameResult Detector::process(const StereoInput& frame) {
         config_.mode == Mode::stereo ? config_.track_sigma_px / geometry_.disparity_scale() : config_.mono_track_sigma;
     for (const DetectedEdge& e : previous_)
       if (e.rho > 0 && e.sigma < max_sigma)
-        tracked.push_back({Eigen::Vector2d(e.x, e.y), Eigen::Vector2d(e.gx, e.gy), {e.rho, e.sigma * e.sigma}});
+        tracked.push_back({Eigen::Vector2d(e.sx, e.sy), Eigen::Vector2d(e.gx, e.gy), {e.rho, e.sigma * e.sigma}});
     // The most certain edges carry the pose; more only cost time.
     if (config_.tracker.max_edges > 0 && static_cast<int>(tracked.size()) > config_.tracker.max_edges) {
       const auto by_sigma = [](const TrackedEdge& a, const TrackedEdge& b) { return a.depth.variance < b.depth.variance; };
@@ -217,7 +216,7 @@ FrameResult Detector::process(const StereoInput& frame) {
     const double radius_sq = config_.propagate_match_px * config_.propagate_match_px;
     for (const DetectedEdge& e : previous_) {
       if (!(e.rho > 0)) continue;
-      const Propagated p = propagate({double(e.x), double(e.y)}, {e.rho, e.sigma * e.sigma}, T, geometry_,
+      const Propagated p = propagate({double(e.sx), double(e.sy)}, {e.rho, e.sigma * e.sigma}, T, geometry_,
                                      config_.process_sigma);
       if (!p.valid) continue;
       const int ix = static_cast<int>(std::lround(p.pixel.x())), iy = static_cast<int>(std::lround(p.pixel.y()));
@@ -240,7 +239,7 @@ FrameResult Detector::process(const StereoInput& frame) {
   const bool pose_usable = !r.tracking_lost || config_.mode == Mode::mono;
   const Eigen::Isometry3d T_new_start = past_.empty() ? T : T * past_.back().T_frame_start;
   if (have_previous_ && pose_usable && previous_t_ != frame.t) {
-    // Mono looks further back: forward motion gives one frame little parallax.
+    // Forward motion gives one frame little parallax: look a few frames back.
     const PastFrame& earlier = past_.front();
     temporal_update(earlier.edges, T_new_start * earlier.T_frame_start.inverse(), edges, state);
   }
@@ -269,7 +268,7 @@ FrameResult Detector::process(const StereoInput& frame) {
     DetectedEdge& e = edges[which[k]];
     e.obstacle = true;
     ++r.obstacle_edges;
-    nearest = std::min(nearest, geometry_.back_project(e.x, e.y, 1.0 / e.rho).norm());
+    nearest = std::min(nearest, geometry_.back_project(e.sx, e.sy, 1.0 / e.rho).norm());
   }
   if (r.obstacle_edges) r.nearest_obstacle_m = nearest;
   r.vision_alarm = r.obstacle_edges >= config_.labels.alarm_edges;
@@ -281,7 +280,7 @@ FrameResult Detector::process(const StereoInput& frame) {
   r.ms.labelling = ms_since(t0);
 
   previous_ = edges;
-  const std::size_t keep = config_.mode == Mode::mono ? std::max(1, config_.mono_temporal_frames) : 1;
+  const std::size_t keep = std::max(1, config_.mode == Mode::mono ? config_.mono_temporal_frames : config_.temporal_frames);
   PastFrame now;
   if (past_.size() >= keep) {  // recycle the oldest buffers
     now = std::move(past_.front());

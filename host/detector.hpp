@@ -45,7 +45,12 @@ struct DetectorConfig {
   // the edges only nudge it (measured in RESULTS.md).
   double mono_track_sigma = 0.05;
   int mono_effective_edges = 1;
-  int mono_temporal_frames = 10;         // mono: the temporal search looks this many frames back (stereo: 1, the paper's)
+  int mono_temporal_frames = 10;         // mono: the temporal search looks this many frames back
+  // Stereo: the temporal search looks this many frames back (the paper: 1).
+  // Edges along the baseline get their depth from it alone, and forward
+  // motion gives them little parallax per frame; 4 frames at 20 Hz are 0.2 s
+  // (RESULTS.md: more frames add drift, fewer lose cables).
+  int temporal_frames = 4;
   double min_rho = 0.05, max_rho = 4.0;  // [1/m]: the depths a new edge is searched over (20 m to 0.25 m)
   double temporal_sigma_px = 0.5;        // position noise of one clean temporal match [px]
   double min_parallax_px = 1.0;          // a shorter epipolar segment tells nothing
@@ -64,7 +69,8 @@ struct StereoInput {
 };
 
 struct DetectedEdge {
-  int x = 0, y = 0;
+  int x = 0, y = 0;           // pixel
+  float sx = 0, sy = 0;       // subpixel position (EdgePixel)
   float gx = 0, gy = 0;
   double rho = 0, sigma = 0;  // inverse depth and its standard deviation; rho 0 = none yet
   int frames = 0;             // t: frames it was matched in

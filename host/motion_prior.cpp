@@ -59,15 +59,19 @@ MotionPriorSource::MotionPriorSource(const Eigen::Isometry3d& T_B_C, std::vector
 MotionPrior MotionPriorSource::between(Timestamp current, Timestamp next) const {
   MotionPrior p;
   const auto o0 = interpolate_pose(odometry_, current), o1 = interpolate_pose(odometry_, next);
+  const auto R_gyro = integrate_gyro(imu_, R_body_imu_, current, next);
   if (o0 && o1) {
-    const Eigen::Isometry3d T_b0_b1 = o0->inverse() * *o1;
+    Eigen::Isometry3d T_b0_b1 = o0->inverse() * *o1;
+    // A wheeled robot's odometry is planar (or its pitch and roll smoothed by a
+    // filter); the gyro sees every axis at its own rate: it gives the rotation.
+    if (R_gyro) T_b0_b1.linear() = *R_gyro;
     // Camera 1 <- camera 0: C1 <- B1 <- B0 <- C0.
     p.T_new_current = T_C_B_ * T_b0_b1.inverse() * T_B_C_;
     p.source = MotionPrior::Source::odometry;
     return p;
   }
-  if (const auto R_b0_b1 = integrate_gyro(imu_, R_body_imu_, current, next)) {
-    const Eigen::Matrix3d R_c0_c1 = T_C_B_.linear() * *R_b0_b1 * T_B_C_.linear();
+  if (R_gyro) {
+    const Eigen::Matrix3d R_c0_c1 = T_C_B_.linear() * *R_gyro * T_B_C_.linear();
     p.T_new_current.linear() = R_c0_c1.transpose();
     p.source = MotionPrior::Source::gyro;
   }

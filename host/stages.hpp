@@ -37,10 +37,39 @@ struct EdgePlan {
 EdgePlan edge_plan(const EdgeParams& p);
 
 struct EdgePixel {
-  int x = 0, y = 0;
+  int x = 0, y = 0;      // the pixel that holds the zero crossing
+  float sx = 0, sy = 0;  // the crossing itself, to a fraction of a pixel (within 0.71 px of x, y)
   float gx = 0, gy = 0;  // gradient of the finer blur [grey levels / px]
   float magnitude = 0;
 };
+
+// An edge whose crossing is at (sx, sy) (hand-made edge maps; by default the pixel centre).
+inline EdgePixel edge_pixel(int x, int y, float gx, float gy) {
+  return {x, y, static_cast<float>(x), static_cast<float>(y), gx, gy, std::sqrt(gx * gx + gy * gy)};
+}
+
+// Where the DoG's zero line passes near a crossing pixel: one Newton step from
+// the pixel centre along the DoG's own gradient (central differences), at most
+// 0.71 px long, since the crossing lies between the pixel and a 4-neighbour
+// nearer to zero than that neighbour. Real-valued: backends agree within float
+// rounding, not bit for bit. dog_* are the DoG at the pixel and its 4-neighbours
+// (the pixel's own value where a neighbour is outside the image).
+inline void subpixel_crossing(int x, int y, std::int32_t dog, std::int32_t left, std::int32_t right, std::int32_t up,
+                              std::int32_t down, float& sx, float& sy) {
+  const float dx = 0.5f * static_cast<float>(right - left), dy = 0.5f * static_cast<float>(down - up);
+  const float g2 = dx * dx + dy * dy;
+  float ox = 0.0f, oy = 0.0f;
+  if (g2 > 0.0f) {
+    const float k = -static_cast<float>(dog) / g2;
+    ox = k * dx, oy = k * dy;
+    const float len2 = ox * ox + oy * oy;
+    if (len2 > 0.5f) {
+      const float shrink = 0.70710678f / std::sqrt(len2);
+      ox *= shrink, oy *= shrink;
+    }
+  }
+  sx = static_cast<float>(x) + ox, sy = static_cast<float>(y) + oy;
+}
 
 struct EdgeMap {
   cv::Mat1b mask;                // 255 on an edge (after hysteresis), 0 elsewhere
@@ -71,7 +100,8 @@ struct SearchParams {
 };
 
 // A segment of the other view to look for the query edge on:
-// points p(t) = origin + t * direction, t in [t_min, t_max], sampled at unit steps.
+// points p(t) = origin + t * direction, t in [t_min, t_max], sampled at unit
+// steps; the edge pixels it passes are the candidates.
 struct SearchRequest {
   float origin_x = 0, origin_y = 0;
   float dir_x = 1, dir_y = 0;  // unit length
@@ -79,9 +109,24 @@ struct SearchRequest {
   float gx = 0, gy = 0;        // the query edge's gradient, as it should look in the other view
 };
 
+// Where a candidate edge lies along a request's line: where the line crosses
+// the candidate's edge (the line through its subpixel crossing, normal to its
+// gradient); where the two run within 60 degrees of parallel that crossing is
+// ill-posed and the crossing's projection onto the line stands in.
+inline float position_on_segment(const SearchRequest& r, const EdgePixel& c) {
+  const float ox = c.sx - r.origin_x, oy = c.sy - r.origin_y;
+  const float m = std::sqrt(c.gx * c.gx + c.gy * c.gy);
+  const float along = ox * r.dir_x + oy * r.dir_y;
+  if (!(m > 0.0f)) return along;
+  const float nx = c.gx / m, ny = c.gy / m;
+  const float cos = r.dir_x * nx + r.dir_y * ny;
+  if (std::abs(cos) < 0.5f) return along;
+  return (ox * nx + oy * ny) / cos;
+}
+
 struct SearchResult {
   int count = 0;       // candidates that passed every check
-  float mean_t = 0;    // their mean position along the segment
+  float mean_t = 0;    // their mean position along the segment (position_on_segment)
   float variance = 0;  // the variance of their positions (the matching uncertainty), px^2
 };
 

@@ -67,7 +67,7 @@ Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges
     }
     const EdgePixel& q = new_edges.edges[j];
     const Eigen::Vector2d normal = Eigen::Vector2d(q.gx, q.gy).normalized();
-    const double r = (Eigen::Vector2d(u, v) - Eigen::Vector2d(q.x, q.y)).dot(normal);
+    const double r = (Eigen::Vector2d(u, v) - Eigen::Vector2d(q.sx, q.sy)).dot(normal);
     // Jacobian of the projection, and of the point under a left perturbation (dw, dv).
     Eigen::Matrix<double, 2, 3> Jp;
     Jp << g.fx / X.z(), 0, -g.fx * X.x() / (X.z() * X.z()), 0, g.fy / X.z(), -g.fy * X.y() / (X.z() * X.z());

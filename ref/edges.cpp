@@ -96,6 +96,8 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) {
       out.index(y, x) = static_cast<int>(out.edges.size());
       EdgePixel e;
       e.x = x, e.y = y;
+      subpixel_crossing(x, y, dog(y, x), dog(y, clamp(x - 1, 0, W - 1)), dog(y, clamp(x + 1, 0, W - 1)),
+                        dog(clamp(y - 1, 0, H - 1), x), dog(clamp(y + 1, 0, H - 1), x), e.sx, e.sy);
       e.gx = gx(y, x) / scale;
       e.gy = gy(y, x) / scale;
       e.magnitude = std::sqrt(e.gx * e.gx + e.gy * e.gy);

@@ -38,7 +38,8 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
     std::vector<float> ts;
     for (const SegmentPixel& p : segment_pixels(requests[i], target.mask.cols, target.mask.rows)) {
       const int e = target.index(p.y, p.x);
-      if (e >= 0 && candidate_matches(requests[i], target.edges[e], params)) ts.push_back(p.t);
+      if (e >= 0 && candidate_matches(requests[i], target.edges[e], params))
+        ts.push_back(position_on_segment(requests[i], target.edges[e]));
     }
     SearchResult& r = out[i];
     r.count = static_cast<int>(ts.size());

@@ -18,7 +18,7 @@ EdgeMap edge_map(const cv::Mat1b& mask) {
     for (int x = 0; x < mask.cols; ++x)
       if (mask(y, x)) {
         e.index(y, x) = static_cast<int>(e.edges.size());
-        e.edges.push_back({x, y, 1, 0, 1});
+        e.edges.push_back(edge_pixel(x, y, 1, 0));
       }
   return e;
 }

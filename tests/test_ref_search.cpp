@@ -17,7 +17,7 @@ EdgeMap lines(int w, int h, const std::vector<std::pair<int, float>>& columns_gx
     for (const auto& [x, gx] : columns_gx) {
       e.mask(y, x) = 255;
       e.index(y, x) = static_cast<int>(e.edges.size());
-      e.edges.push_back({x, y, gx, 0, std::abs(gx)});
+      e.edges.push_back(edge_pixel(x, y, gx, 0));
     }
   return e;
 }

@@ -38,14 +38,16 @@ Synthetic make_scene(const Eigen::Isometry3d& T, int count, std::uint32_t seed) 
     const double z = depth(rng), a = angle(rng);
     const Eigen::Vector3d X = g.back_project(x, y, z);
     const Eigen::Vector3d Xn = T * X;
-    const int nx = static_cast<int>(std::lround(g.fx * Xn.x() / Xn.z() + g.cx));
-    const int ny = static_cast<int>(std::lround(g.fy * Xn.y() / Xn.z() + g.cy));
+    const double u = g.fx * Xn.x() / Xn.z() + g.cx, v = g.fy * Xn.y() / Xn.z() + g.cy;
+    const int nx = static_cast<int>(std::lround(u)), ny = static_cast<int>(std::lround(v));
     if (nx < 0 || ny < 0 || nx >= 640 || ny >= 480 || s.next.mask(ny, nx)) continue;
     const Eigen::Vector2d grad(30 * std::cos(a), 30 * std::sin(a));
     s.current.push_back({Eigen::Vector2d(x, y), grad, {1.0 / z, 1e-6}});
     s.next.mask(ny, nx) = 255;
     s.next.index(ny, nx) = static_cast<int>(s.next.edges.size());
-    s.next.edges.push_back({nx, ny, static_cast<float>(grad.x()), static_cast<float>(grad.y()), 30});
+    EdgePixel e = edge_pixel(nx, ny, static_cast<float>(grad.x()), static_cast<float>(grad.y()));
+    e.sx = static_cast<float>(u), e.sy = static_cast<float>(v);  // where the edge really is
+    s.next.edges.push_back(e);
   }
   make_backend("ref")->distance(s.next, s.field);
   return s;
@@ -137,8 +139,8 @@ TEST(Tracker, DenseEdgeMapsDoNotPullTheMotionShort) {
 
 TEST(Tracker, TrueDepthsOnRenderedFramesGiveTheForwardMotion) {
   // Real edges of rendered frames, each given its ground-truth depth: what is
-  // left is the matching's own error, a few percent (1.02 here;
-  // docs/RESULTS.md); more than 5 % would be a new bias.
+  // left is the matching's own error (1.009 here, docs/RESULTS.md); more than
+  // 3 % would be a bias.
   const Sequence seq = Sequence::open(test::generated("pole", 40));
   const RectifiedGeometry& g = seq.geometry();
   const auto backend = make_backend("ref");
@@ -161,8 +163,18 @@ TEST(Tracker, TrueDepthsOnRenderedFramesGiveTheForwardMotion) {
     backend->distance(e1, field);
     const cv::Mat1f gt = pfm::read(seq.dir() / "gt" / "disparity" / (std::to_string(f0->t) + ".pfm"));
     std::vector<TrackedEdge> edges;
+    // Edges near a depth step have no single true depth: the DoG puts a thin
+    // object's crossings up to 3 px outside it, on the background. Left out.
+    const int R = 3;
+    const auto smooth_depth = [&](const EdgePixel& e) {
+      if (e.x < R || e.y < R || e.x + R >= gt.cols || e.y + R >= gt.rows) return false;
+      float lo = gt(e.y, e.x), hi = lo;
+      for (int dy = -R; dy <= R; ++dy)
+        for (int dx = -R; dx <= R; ++dx) lo = std::min(lo, gt(e.y + dy, e.x + dx)), hi = std::max(hi, gt(e.y + dy, e.x + dx));
+      return lo > 0 && hi < 1.05f * lo;
+    };
     for (const EdgePixel& e : e0.edges)
-      if (gt(e.y, e.x) > 0) edges.push_back({{double(e.x), double(e.y)}, {e.gx, e.gy}, {gt(e.y, e.x) / g.disparity_scale(), 1e-8}});
+      if (smooth_depth(e)) edges.push_back({{double(e.sx), double(e.sy)}, {e.gx, e.gy}, {gt(e.y, e.x) / g.disparity_scale(), 1e-8}});
     const TrackResult r = track(edges, e1, field, g, priors.between(f0->t, f1->t), edges_decide);
     ASSERT_FALSE(r.lost) << "frame " << i;
     const Eigen::Isometry3d T = g.T_B_C.inverse() * interpolate_pose(truth, f1->t)->inverse() * *interpolate_pose(truth, f0->t) * g.T_B_C;
@@ -171,5 +183,5 @@ TEST(Tracker, TrueDepthsOnRenderedFramesGiveTheForwardMotion) {
   }
   along /= steps;
   std::cout << "tracked / true translation along the motion: " << along << " (" << steps << " frame pairs)\n";
-  EXPECT_NEAR(along, 1.0, 0.05);
+  EXPECT_NEAR(along, 1.0, 0.03);
 }
