@@ -3,9 +3,11 @@
 // the tracker starts from it (paper Eq. 2: w0, v0). The paper's convention:
 // a point p_c of the current frame is p_n = R p_c + v in the new frame.
 //
-// Sources, best first: odom0 (metric, through T_BS), else the gyro of imu0 for
-// the rotation only, else nothing. The detector, which remembers the motion it
-// tracked, fills in what is missing by constant velocity.
+// Sources, best first: odom0 (metric, through T_BS) with its rotation from the
+// gyro of imu0 where there is one (wheel odometry is planar, the gyro sees the
+// pitch and roll of a shaking robot), else the gyro for the rotation only,
+// else nothing. The detector, which remembers the motion it tracked, fills in
+// what is missing by constant velocity.
 #include <optional>
 #include <vector>
 
@@ -26,7 +28,7 @@ Eigen::Isometry3d scale_motion(const Eigen::Isometry3d& T, double s);
 
 struct MotionPrior {
   enum class Source {
-    odometry,          // the whole motion
+    odometry,          // the whole motion (rotation from the gyro where there is one)
     gyro,              // the rotation; the translation is to be filled in
     constant_velocity  // nothing measured: all of it is to be filled in
   };

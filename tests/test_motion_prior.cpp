@@ -44,10 +44,25 @@ TEST(MotionPrior, OdometryGivesTheMetricCameraMotion) {
     const Eigen::Isometry3d gt = truth(s, s.timestamp(i), s.timestamp(i + 1));
     // Forward along the camera's z: the scene comes closer.
     EXPECT_LT(p.T_new_current.translation().z(), 0);
-    // Wheel odometry: a few per cent of the step, and blind to the vibration's roll and pitch.
+    // Wheel odometry: a few per cent of the step; the rotation is the gyro's.
     EXPECT_LT((p.T_new_current.translation() - gt.translation()).norm(), 0.06 * gt.translation().norm() + 0.002);
-    EXPECT_LT(angle_deg(p.T_new_current.linear().transpose() * gt.linear()), 1.0);
+    EXPECT_LT(angle_deg(p.T_new_current.linear().transpose() * gt.linear()), 0.05);
   }
+}
+
+TEST(MotionPrior, OdometryAloneIsBlindToTheVibration) {
+  const Sequence s = Sequence::open(test::generated("branch", 41, 320, 240, 3));
+  const MotionPriorSource src(s.geometry().T_B_C, s.odometry(), {}, s.imu_sensor()->T_BS);
+  double worst = 0;
+  for (std::size_t i = 0; i + 1 < s.frame_count(); ++i) {
+    const MotionPrior p = src.between(s.timestamp(i), s.timestamp(i + 1));
+    ASSERT_EQ(p.source, MotionPrior::Source::odometry);
+    const Eigen::Isometry3d gt = truth(s, s.timestamp(i), s.timestamp(i + 1));
+    worst = std::max(worst, angle_deg(p.T_new_current.linear().transpose() * gt.linear()));
+  }
+  // Planar odometry misses the pitch and roll of the vibration: why the gyro gives the rotation.
+  EXPECT_GT(worst, 0.1);
+  EXPECT_LT(worst, 1.0);
 }
 
 TEST(MotionPrior, GyroGivesTheRotationWithoutOdometry) {

@@ -1,6 +1,8 @@
 // Stage "edges" of the reference backend on hand-made images with known answers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "host/backend.hpp"
 #include "ref/edges.hpp"
 
@@ -71,6 +73,22 @@ TEST(RefEdges, AStepGivesOneVerticalLineWithTheRightGradient) {
     }
   }
   EXPECT_EQ(e.strong, 30);
+}
+
+TEST(RefEdges, SubpixelCrossingFollowsAStepBetweenPixels) {
+  // A step at x0, area-sampled (pixel x covers [x - 0.5, x + 0.5]): the
+  // crossing lands within 0.06 px of it (0.044 at worst as measured), on its row.
+  for (const double x0 : {20.0, 20.25, 20.5, 20.75}) {
+    cv::Mat1b m(12, 40);
+    for (int y = 0; y < m.rows; ++y)
+      for (int x = 0; x < m.cols; ++x) m(y, x) = cv::saturate_cast<uchar>(60 + 120 * std::clamp(x + 0.5 - x0, 0.0, 1.0));
+    const EdgeMap e = run_edges(m);
+    ASSERT_EQ(e.edges.size(), 12u) << "x0 " << x0;
+    for (const auto& p : e.edges) {
+      EXPECT_NEAR(p.sx, x0, 0.06) << "x0 " << x0 << " row " << p.y;
+      EXPECT_FLOAT_EQ(p.sy, static_cast<float>(p.y));
+    }
+  }
 }
 
 TEST(RefEdges, HysteresisKeepsWeakEdgesLinkedToStrongOnesOnly) {

@@ -54,6 +54,22 @@ TEST(RefSearch, TwoCandidatesGiveMeanAndVariance) {
   EXPECT_FLOAT_EQ(r[0].variance, 4);  // positions 10 and 14: (2^2 + 2^2) / 2
 }
 
+TEST(RefSearch, ACandidateSitsAtItsSubpixelCrossing) {
+  EdgeMap e = lines(30, 5, {{10, 20.0f}});
+  for (EdgePixel& p : e.edges) p.sx = 10.3f;
+  EXPECT_FLOAT_EQ(run(e, {along_row(2, 0, 29, 20.0f)})[0].mean_t, 10.3f);
+  // A slanted edge through (10.2, 2.3), normal (1, 1): it meets row 2 at x = 10.5.
+  EdgeMap s = lines(30, 5, {});
+  EdgePixel p = edge_pixel(10, 2, 14.0f, 14.0f);
+  p.sx = 10.2f, p.sy = 2.3f;
+  s.mask(2, 10) = 255, s.index(2, 10) = 0, s.edges.push_back(p);
+  SearchRequest q = along_row(2, 0, 29, 14.0f);
+  q.gy = 14.0f;
+  const auto r = run(s, {q});
+  ASSERT_EQ(r[0].count, 1);
+  EXPECT_NEAR(r[0].mean_t, 10.5f, 1e-5);
+}
+
 TEST(RefSearch, ChecksRejectWrongDirectionAndMagnitude) {
   const EdgeMap e = lines(40, 5, {{5, -20.0f}, {10, 20.0f}, {15, 50.0f}, {20, 9.0f}, {25, 39.0f}});
   // Query gradient 20: 5 is reversed, 15 is 2.5x, 20 is under half, 25 is within 2x.
