@@ -98,7 +98,8 @@ void BM_DetectorRef(benchmark::State& state) {
   const RectifiedGeometry g = synth::CameraRig::ground_robot(w, h).geometry();
   DetectorConfig config;
   config.mode = state.range(2) ? Mode::mono : Mode::stereo;
-  double host_ms = 0, edges = 0;
+  StageTimes sum;
+  double edges = 0;
   std::int64_t processed = 0;
   for (auto _ : state) {
     Detector det(config, g);
@@ -110,13 +111,25 @@ void BM_DetectorRef(benchmark::State& state) {
       if (i > 0 && config.mode == Mode::mono)
         in.prior = MotionPrior{MotionPrior::Source::odometry, frames[i].T_world_left.inverse() * frames[i - 1].T_world_left};
       const FrameResult r = det.process(in);
-      host_ms += r.ms.tracking + r.ms.mapping + r.ms.labelling;
+      sum.edges += r.ms.edges, sum.distance += r.ms.distance, sum.tracking += r.ms.tracking;
+      sum.mapping += r.ms.mapping, sum.temporal += r.ms.temporal, sum.stereo += r.ms.stereo;
+      sum.labelling += r.ms.labelling;
       edges += static_cast<double>(r.edges.size());
       ++processed;
     }
   }
   state.counters["fps"] = benchmark::Counter(static_cast<double>(processed), benchmark::Counter::kIsRate);
-  state.counters["host_ms"] = host_ms / processed;  // tracking, propagation, labelling
+  const double n = static_cast<double>(processed);
+  // The host part (the 3 ms): tracking, propagation, labelling.
+  state.counters["host_ms"] = (sum.tracking + sum.mapping + sum.labelling) / n;
+  // Per stage, so that the slowest is plain to see.
+  state.counters["edges_ms"] = sum.edges / n;
+  state.counters["distance_ms"] = sum.distance / n;
+  state.counters["track_ms"] = sum.tracking / n;
+  state.counters["propagate_ms"] = sum.mapping / n;
+  state.counters["temporal_ms"] = sum.temporal / n;
+  state.counters["stereo_ms"] = sum.stereo / n;
+  state.counters["label_ms"] = sum.labelling / n;
   state.counters["edges"] = edges / processed;
 }
 BENCHMARK(BM_DetectorRef)

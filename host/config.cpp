@@ -42,7 +42,7 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"tracker", "guess_translation_sigma", &c.tracker.guess_translation_sigma, "m: noise of a constant-velocity translation (no odometry)"},
       {"tracker", "effective_edges", &c.tracker.effective_edges, "the edge term counts as at most this many independent matches (0: all)"},
       {"tracker", "max_iterations", &c.tracker.max_iterations, "Levenberg-Marquardt iterations at most"},
-      {"tracker", "max_edges", &c.tracker.max_edges, "track with at most this many edges, the most certain (0: all)"},
+      {"tracker", "max_edges", &c.tracker.max_edges, "track with at most this many edges, every k-th of those certain enough (0: all)"},
       {"tracker", "min_matches", &c.tracker.min_matches, "fewer matched edges: tracking is lost, the map restarts"},
       {"tracker", "min_match_share", &c.tracker.min_match_share, "or fewer than this share of the tracked edges"},
       {"mapping", "max_disparity_at_640", &c.max_disparity_at_640, "px: stereo search range at 640 wide, scaled with the width"},

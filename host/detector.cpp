@@ -115,16 +115,16 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
     if (r.count == 0) continue;
     const std::size_t i = which[k];
     const Segment& s = segments[i];
-    // Position along the segment -> inverse depth: t(rho) grows monotonically; bisect.
-    const auto t_of = [&](double rho) { return (project(s.a + rho * s.b) - s.p0).dot(s.dir); };
-    double lo = s.rho_lo, hi = s.rho_hi;
-    for (int it = 0; it < 40; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (t_of(mid) < r.mean_t ? lo : hi) = mid;
-    }
-    const double rho = 0.5 * (lo + hi);
-    const double h = 1e-4 * std::max(rho, 1e-3);
-    const double dt_drho = (t_of(rho + h) - t_of(rho - h)) / (2 * h);
+    // Position along the segment -> inverse depth. With X = a + rho b,
+    // t(rho) = (P + rho Q) / (a_z + rho b_z): a ratio of linear terms, solved in closed form.
+    const double ox = g.cx - s.p0.x(), oy = g.cy - s.p0.y();
+    const double P = (g.fx * s.a.x() + ox * s.a.z()) * s.dir.x() + (g.fy * s.a.y() + oy * s.a.z()) * s.dir.y();
+    const double Q = (g.fx * s.b.x() + ox * s.b.z()) * s.dir.x() + (g.fy * s.b.y() + oy * s.b.z()) * s.dir.y();
+    const double t = r.mean_t;
+    if (!(std::abs(Q - t * s.b.z()) > 1e-12)) continue;
+    const double rho = std::clamp((t * s.a.z() - P) / (Q - t * s.b.z()), s.rho_lo, s.rho_hi);
+    const double depth_term = s.a.z() + rho * s.b.z();
+    const double dt_drho = (Q * s.a.z() - P * s.b.z()) / (depth_term * depth_term);
     if (!(std::abs(dt_drho) > 1e-9)) continue;
     const double var =
         (r.variance + quantisation) * aperture_factor(edges[i].gx, edges[i].gy, s.dir.x(), s.dir.y(), config_.min_aperture_cos) / (dt_drho * dt_drho);
@@ -183,10 +183,11 @@ FrameResult Detector::process(const StereoInput& frame) {
     for (const DetectedEdge& e : previous_)
       if (e.rho > 0 && e.sigma < max_sigma)
         tracked.push_back({Eigen::Vector2d(e.sx, e.sy), Eigen::Vector2d(e.gx, e.gy), {e.rho, e.sigma * e.sigma}});
-    // The most certain edges carry the pose; more only cost time.
+    // A few thousand edges spread over the image carry the pose as well as all
+    // of them (the edge term is capped at effective_edges anyway); more only cost time.
     if (config_.tracker.max_edges > 0 && static_cast<int>(tracked.size()) > config_.tracker.max_edges) {
-      const auto by_sigma = [](const TrackedEdge& a, const TrackedEdge& b) { return a.depth.variance < b.depth.variance; };
-      std::nth_element(tracked.begin(), tracked.begin() + config_.tracker.max_edges, tracked.end(), by_sigma);
+      const double stride = static_cast<double>(tracked.size()) / config_.tracker.max_edges;
+      for (int k = 0; k < config_.tracker.max_edges; ++k) tracked[k] = tracked[static_cast<std::size_t>(k * stride)];
       tracked.resize(config_.tracker.max_edges);
     }
     if (config_.mode == Mode::mono && static_cast<int>(tracked.size()) < config_.tracker.min_matches) {
@@ -214,6 +215,7 @@ FrameResult Detector::process(const StereoInput& frame) {
   t0 = std::chrono::steady_clock::now();
   if (propagate_depths) {
     const double radius_sq = config_.propagate_match_px * config_.propagate_match_px;
+    const double cos_max = cos_deg(config_.search.max_angle_deg);
     for (const DetectedEdge& e : previous_) {
       if (!(e.rho > 0)) continue;
       const Propagated p = propagate({double(e.sx), double(e.sy)}, {e.rho, e.sigma * e.sigma}, T, geometry_,
@@ -223,7 +225,7 @@ FrameResult Detector::process(const StereoInput& frame) {
       if (ix < 0 || iy < 0 || ix >= geometry_.width || iy >= geometry_.height) continue;
       if (field_.squared(iy, ix) > radius_sq) continue;
       const int j = field_.nearest(iy, ix);
-      if (j < 0 || !gradients_agree(e.gx, e.gy, edges[j].gx, edges[j].gy, config_.search.max_angle_deg)) continue;
+      if (j < 0 || !gradients_agree(e.gx, e.gy, edges[j].gx, edges[j].gy, cos_max)) continue;
       // Two old edges on one new one: the more certain wins.
       if (state[j].rho > 0 && state[j].variance <= p.estimate.variance) continue;
       state[j] = p.estimate;

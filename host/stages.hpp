@@ -78,12 +78,14 @@ struct EdgeMap {
   int strong = 0;                // how many of them passed the high threshold
 };
 
-// Do two gradients point the same way within max_angle_deg? (host-side checks
-// of tracking and propagation; the search stage has its own, in fixed float steps.)
-inline bool gradients_agree(double ax, double ay, double bx, double by, double max_angle_deg) {
+// Do two gradients point the same way, within an angle (under 90 degrees) whose
+// cosine is cos_max? (host-side checks of tracking and propagation; the search
+// stage has its own, in fixed float steps.) Squared, with the sign kept: no root.
+inline bool gradients_agree(double ax, double ay, double bx, double by, double cos_max) {
   const double dot = ax * bx + ay * by;
-  return dot > std::cos(max_angle_deg * 3.14159265358979323846 / 180.0) * std::hypot(ax, ay) * std::hypot(bx, by);
+  return dot > 0 && dot * dot > cos_max * cos_max * (ax * ax + ay * ay) * (bx * bx + by * by);
 }
+inline double cos_deg(double degrees) { return std::cos(degrees * 3.14159265358979323846 / 180.0); }
 
 // --- 2. distance -----------------------------------------------------------
 

@@ -40,6 +40,7 @@ Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges
                  const TrackerParams& p) {
   Normal n;
   const double radius_sq = p.search_radius_px * p.search_radius_px;
+  const double cos_max = cos_deg(p.max_angle_deg);
   const auto huber_cost = [&](double r) {
     const double a = std::abs(r);
     return a <= p.huber_px ? 0.5 * r * r : p.huber_px * (a - 0.5 * p.huber_px);
@@ -59,7 +60,7 @@ Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges
     if (ix >= 0 && iy >= 0 && ix < W && iy < H && field.squared(iy, ix) <= radius_sq) j = field.nearest(iy, ix);
     if (j >= 0) {
       const EdgePixel& q = new_edges.edges[j];
-      if (!gradients_agree(q.gx, q.gy, e.gradient.x(), e.gradient.y(), p.max_angle_deg)) j = -1;
+      if (!gradients_agree(q.gx, q.gy, e.gradient.x(), e.gradient.y(), cos_max)) j = -1;
     }
     if (j < 0) {
       n.cost += unmatched_cost;
@@ -132,13 +133,14 @@ TrackResult track(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edge
     Mat6 A = n.H;
     A.diagonal() *= 1.0 + mu;
     const Vec6 d = A.ldlt().solve(-n.b);
+    // Converged: a step of 1e-5 rad / 1e-5 m moves an edge 1 m away by 0.005 px at f = 500.
+    if (d.norm() < 1e-5) break;
     const Eigen::Isometry3d T_try = apply(T, d);
     const Normal n_try = linearise(edges, new_edges, field, g, T_try, prior, p);
     if (n_try.cost < n.cost) {
       T = T_try;
       n = n_try;
       mu = std::max(mu / 3.0, 1e-7);
-      if (d.norm() < 1e-7) break;
     } else {
       mu *= 4.0;
       if (mu > 1e6) break;

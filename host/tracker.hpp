@@ -34,7 +34,7 @@ struct TrackerParams {
   // the edge term counts as at most this many independent matches (0: no limit).
   int effective_edges = 100;
   int max_iterations = 12;
-  int max_edges = 0;               // track with at most this many edges, the most certain ones (0: all)
+  int max_edges = 1500;            // track with at most this many edges, spread over the image (0: all)
   int min_matches = 30;            // fewer: tracking is lost
   double min_match_share = 0.2;    // or fewer than this share of the edges
 };
