@@ -60,7 +60,7 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"mono", "initial_rho", &c.mono_initial_rho, "1/m: a new edge's inverse depth before its first observation (mono)"},
       {"mono", "initial_sigma", &c.mono_initial_sigma, "1/m: and its sigma, fused with that observation"},
       {"mono", "track_sigma", &c.mono_track_sigma, "1/m: only edges whose inverse-depth sigma is below this carry the pose (0: the odometry is the motion)"},
-      {"mono", "effective_edges", &c.mono_effective_edges, "tracker.effective_edges in mono: the odometry carries the pose, edges nudge it"},
+      {"mono", "effective_edges", &c.mono_effective_edges, "tracker.effective_edges in mono: the odometry carries the translation, the edges correct the rotation"},
       {"mono", "temporal_frames", &c.mono_temporal_frames, "the temporal search looks this many frames back (stereo: mapping.temporal_frames)"},
       {"labels", "sigma_th", &c.labels.sigma_th, "1/m: an obstacle edge's inverse-depth sigma is below this"},
       {"labels", "t_th", &c.labels.t_th, "an obstacle edge was matched in more frames than this"},

@@ -41,10 +41,12 @@ struct DetectorConfig {
   // Mono: only edges whose inverse-depth sigma [1/m] is below this carry the
   // pose (0: none, the odometry is the motion), and their term counts as this
   // many independent matches (tracker.effective_edges in stereo): under forward
-  // motion one camera's depths stay vague, so the odometry carries the pose and
-  // the edges only nudge it (measured in RESULTS.md).
+  // motion one camera's depths stay vague, so the odometry carries the
+  // translation; the edges correct the rotation over the 10-frame window,
+  // which the gyro's bias shifts by a pixel (RESULTS.md: 1 lost obstacles
+  // near the image centre, 30 dragged the scale).
   double mono_track_sigma = 0.05;
-  int mono_effective_edges = 1;
+  int mono_effective_edges = 10;
   int mono_temporal_frames = 10;         // mono: the temporal search looks this many frames back
   // Stereo: the temporal search looks this many frames back (the paper: 1).
   // Edges along the baseline get their depth from it alone, and forward
