@@ -20,7 +20,7 @@ int run_demo(const fs::path& out) {
   synth::SynthOptions o;
   o.scene = "cable";
   o.seed = 7;
-  o.frames = 40;
+  o.frames = 0;  // the scene's own: the whole approach, to 0.5-0.7 m from the cable
   o.variant.speed = 0.5;
   o.variant.thickness_mm = 5;
   o.variant.contrast = synth::Contrast::dark;
