@@ -18,7 +18,11 @@ namespace thinobs {
 // --- 1. edges --------------------------------------------------------------
 
 struct EdgeParams {
-  double sigma0 = 1.7818;       // px: the finer Gaussian (REBVO's figure)
+  // px: the finer Gaussian. REBVO's 1.78 puts a thin line's two crossings
+  // about 2 px outside it (the DoG's halo grows with the blur), beyond the
+  // 2 px that EVAL.md and a robot allow; 1.2 keeps them within it
+  // (RESULTS.md: 1.0, 1.2, 1.4 and 1.78 on the standard set).
+  double sigma0 = 1.2;
   double sigma_ratio = 1.2599;  // the coarser Gaussian's sigma over sigma0
   double high_threshold = 8.0;  // gradient magnitude of a strong edge [grey levels / px]
   double low_threshold = 4.0;   // of a weak edge, kept when 8-connected to a strong one
@@ -38,7 +42,7 @@ EdgePlan edge_plan(const EdgeParams& p);
 
 struct EdgePixel {
   int x = 0, y = 0;      // the pixel that holds the zero crossing
-  float sx = 0, sy = 0;  // the crossing itself, to a fraction of a pixel (within 0.71 px of x, y)
+  float sx = 0, sy = 0;  // the crossing itself, to a fraction of a pixel (within a pixel of x, y)
   float gx = 0, gy = 0;  // gradient of the finer blur [grey levels / px]
   float magnitude = 0;
 };
@@ -48,27 +52,39 @@ inline EdgePixel edge_pixel(int x, int y, float gx, float gy) {
   return {x, y, static_cast<float>(x), static_cast<float>(y), gx, gy, std::sqrt(gx * gx + gy * gy)};
 }
 
-// Where the DoG's zero line passes near a crossing pixel: one Newton step from
-// the pixel centre along the DoG's own gradient (central differences), at most
-// 0.71 px long, since the crossing lies between the pixel and a 4-neighbour
-// nearer to zero than that neighbour. Real-valued: backends agree within float
-// rounding, not bit for bit. dog_* are the DoG at the pixel and its 4-neighbours
-// (the pixel's own value where a neighbour is outside the image).
+// Where the DoG's zero line passes near a crossing pixel: along each axis on
+// which a 4-neighbour has the other sign, linear interpolation between the two
+// samples gives where the line crosses that axis; the point of the line
+// nearest to the pixel centre is the crossing. Exact for a DoG that is linear
+// between samples; real-valued, so backends agree within float rounding, not
+// bit for bit. dog_* are the DoG at the pixel and its 4-neighbours (the
+// pixel's own value where a neighbour is outside the image); zero counts as
+// positive, as in the crossing test.
+inline float axis_crossing(std::int32_t dog, std::int32_t before, std::int32_t after, bool& found) {
+  const bool positive = dog >= 0;
+  float best = 0.0f;
+  found = false;
+  if ((after >= 0) != positive) {
+    best = static_cast<float>(dog) / static_cast<float>(dog - after);
+    found = true;
+  }
+  if ((before >= 0) != positive) {
+    const float t = -static_cast<float>(dog) / static_cast<float>(dog - before);
+    if (!found || std::abs(t) < std::abs(best)) best = t;
+    found = true;
+  }
+  return best;
+}
 inline void subpixel_crossing(int x, int y, std::int32_t dog, std::int32_t left, std::int32_t right, std::int32_t up,
                               std::int32_t down, float& sx, float& sy) {
-  const float dx = 0.5f * static_cast<float>(right - left), dy = 0.5f * static_cast<float>(down - up);
-  const float g2 = dx * dx + dy * dy;
-  float ox = 0.0f, oy = 0.0f;
-  if (g2 > 0.0f) {
-    const float k = -static_cast<float>(dog) / g2;
-    ox = k * dx, oy = k * dy;
-    const float len2 = ox * ox + oy * oy;
-    if (len2 > 0.5f) {
-      const float shrink = 0.70710678f / std::sqrt(len2);
-      ox *= shrink, oy *= shrink;
-    }
+  bool on_x = false, on_y = false;
+  const float ox = axis_crossing(dog, left, right, on_x), oy = axis_crossing(dog, up, down, on_y);
+  float dx = on_x ? ox : 0.0f, dy = on_y ? oy : 0.0f;
+  if (on_x && on_y) {  // the line through (ox, 0) and (0, oy): its foot from the centre
+    const float d2 = ox * ox + oy * oy;
+    if (d2 > 0.0f) dx = ox * oy * oy / d2, dy = ox * ox * oy / d2;
   }
-  sx = static_cast<float>(x) + ox, sy = static_cast<float>(y) + oy;
+  sx = static_cast<float>(x) + dx, sy = static_cast<float>(y) + dy;
 }
 
 struct EdgeMap {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "host/backend.hpp"
 #include "ref/edges.hpp"
@@ -25,7 +26,9 @@ EdgeMap run_edges(const cv::Mat1b& img, EdgeParams p = {}) {
 }  // namespace
 
 TEST(RefEdges, PlanQuantisesTheGaussiansExactly) {
-  const EdgePlan plan = edge_plan({});
+  EdgeParams p;
+  p.sigma0 = 1.7818;
+  const EdgePlan plan = edge_plan(p);
   int s0 = 0, s1 = 0;
   for (int t : plan.taps0) s0 += t;
   for (int t : plan.taps1) s1 += t;
@@ -76,19 +79,33 @@ TEST(RefEdges, AStepGivesOneVerticalLineWithTheRightGradient) {
 }
 
 TEST(RefEdges, SubpixelCrossingFollowsAStepBetweenPixels) {
-  // A step at x0, area-sampled (pixel x covers [x - 0.5, x + 0.5]): the
-  // crossing lands within 0.06 px of it (0.044 at worst as measured), on its row.
-  for (const double x0 : {20.0, 20.25, 20.5, 20.75}) {
-    cv::Mat1b m(12, 40);
-    for (int y = 0; y < m.rows; ++y)
-      for (int x = 0; x < m.cols; ++x) m(y, x) = cv::saturate_cast<uchar>(60 + 120 * std::clamp(x + 0.5 - x0, 0.0, 1.0));
-    const EdgeMap e = run_edges(m);
-    ASSERT_EQ(e.edges.size(), 12u) << "x0 " << x0;
-    for (const auto& p : e.edges) {
-      EXPECT_NEAR(p.sx, x0, 0.06) << "x0 " << x0 << " row " << p.y;
-      EXPECT_FLOAT_EQ(p.sy, static_cast<float>(p.y));
+  // Straight steps at five angles and four offsets, area-sampled (16 x 16
+  // samples a pixel): every crossing lies within 0.06 px of the true line
+  // (0.049 at worst, 0.019 on average as measured), with no bias.
+  double sum = 0;
+  int n = 0;
+  for (const double angle : {0.0, 0.2, 0.5, 0.785, 1.1})
+    for (const double offset : {0.0, 0.25, 0.5, 0.75}) {
+      const double c = std::cos(angle), s = std::sin(angle), cx = 24 + offset, cy = 24;
+      cv::Mat1b m(48, 48);
+      for (int y = 0; y < m.rows; ++y)
+        for (int x = 0; x < m.cols; ++x) {
+          int bright = 0;
+          for (int a = 0; a < 16; ++a)
+            for (int b = 0; b < 16; ++b)
+              bright += c * (x - 0.5 + (a + 0.5) / 16 - cx) + s * (y - 0.5 + (b + 0.5) / 16 - cy) > 0;
+          m(y, x) = cv::saturate_cast<uchar>(60 + 120 * bright / 256.0);
+        }
+      for (const auto& p : run_edges(m).edges) {
+        if (std::abs(p.x - 24) > 10 || std::abs(p.y - 24) > 10) continue;  // away from the image border
+        const double d = c * (p.sx - cx) + s * (p.sy - cy);
+        EXPECT_LT(std::abs(d), 0.06) << "angle " << angle << " offset " << offset << " at " << p.x << "," << p.y;
+        sum += d;
+        ++n;
+      }
     }
-  }
+  ASSERT_GT(n, 300);
+  EXPECT_LT(std::abs(sum / n), 0.005);
 }
 
 TEST(RefEdges, HysteresisKeepsWeakEdgesLinkedToStrongOnesOnly) {

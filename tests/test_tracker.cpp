@@ -138,10 +138,10 @@ TEST(Tracker, DenseEdgeMapsDoNotPullTheMotionShort) {
 }
 
 TEST(Tracker, TrueDepthsOnRenderedFramesGiveTheForwardMotion) {
-  // Real edges of rendered frames, each given its ground-truth depth: what is
-  // left is the matching's own error (1.009 here, docs/RESULTS.md); more than
-  // 3 % would be a bias.
-  const Sequence seq = Sequence::open(test::generated("pole", 40));
+  // Real edges of rendered 640x480 frames, each given its ground-truth depth:
+  // what is left is the matching's own error (0.978 here, docs/RESULTS.md);
+  // more than 3 % would be a bias.
+  const Sequence seq = Sequence::open(test::generated("pole", 14, 640, 480));
   const RectifiedGeometry& g = seq.geometry();
   const auto backend = make_backend("ref");
   const EdgePlan plan = edge_plan(EdgeParams{});
@@ -153,7 +153,7 @@ TEST(Tracker, TrueDepthsOnRenderedFramesGiveTheForwardMotion) {
   edges_decide.prior_rotation_sigma = edges_decide.prior_translation_sigma = 0.01;
   double along = 0;
   int steps = 0;
-  for (std::size_t i = 0; i + 1 < seq.frame_count(); i += 3) {
+  for (std::size_t i = 0; i + 1 < seq.frame_count(); ++i) {
     const auto f0 = seq.load(i), f1 = seq.load(i + 1);
     ASSERT_TRUE(f0 && f1);
     EdgeMap e0, e1;
