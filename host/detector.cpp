@@ -234,7 +234,7 @@ FrameResult Detector::process(const StereoInput& frame) {
   }
   r.ms.mapping = ms_since(t0);
 
-  // 4. Temporal: epipolar search into an earlier frame (stereo: the previous one), fused by EKF.
+  // 4. Temporal: epipolar search into an earlier frame (a few frames back), fused by EKF.
   t0 = std::chrono::steady_clock::now();
   // Without tracking, stereo restarts the map from the right view; mono has only
   // the temporal search, with the (metric) prior as the motion.

@@ -43,8 +43,8 @@ struct DetectorConfig {
   // many independent matches (tracker.effective_edges in stereo): under forward
   // motion one camera's depths stay vague, so the odometry carries the
   // translation; the edges correct the rotation over the 10-frame window,
-  // which the gyro's bias shifts by a pixel (RESULTS.md: 1 lost obstacles
-  // near the image centre, 30 dragged the scale).
+  // which the gyro's bias shifts by a pixel (RESULTS.md: with 1, obstacles
+  // near the image centre were lost; with 30, vague depths dragged the scale).
   double mono_track_sigma = 0.05;
   int mono_effective_edges = 10;
   int mono_temporal_frames = 10;         // mono: the temporal search looks this many frames back
