@@ -146,8 +146,18 @@ FrameResult Detector::process(const StereoInput& frame) {
 
   // 1. Edges of both views (same thresholds), and the distance field of the left ones.
   auto t0 = std::chrono::steady_clock::now();
-  const EdgePlan plan = edge_plan(threshold_.params());
+  EdgePlan plan = edge_plan(threshold_.params());
   backend_->edges(frame.left, plan, left_edges_);
+  // The first frame has no earlier one to have set the thresholds: a few
+  // passes over it bring the count near the target (the start value gave a
+  // single Middlebury frame four times the target, mostly texture noise).
+  for (int pass = 0; !have_previous_ && pass < 4; ++pass) {
+    const int count = static_cast<int>(left_edges_.edges.size());
+    if (threshold_.near_target(count)) break;
+    threshold_.update(count);
+    plan = edge_plan(threshold_.params());
+    backend_->edges(frame.left, plan, left_edges_);
+  }
   if (config_.mode == Mode::stereo) backend_->edges(frame.right, plan, right_edges_);
   threshold_.update(static_cast<int>(left_edges_.edges.size()));
   r.ms.edges = ms_since(t0);

@@ -19,4 +19,10 @@ void EdgeThreshold::update(int edge_count) {
   params_.low_threshold = params_.high_threshold * control_.low_over_high;
 }
 
+bool EdgeThreshold::near_target(int edge_count) const {
+  if (control_.target_edges <= 0) return true;
+  const double ratio = edge_count / double(control_.target_edges);
+  return ratio >= 0.8 && ratio <= 1.25;
+}
+
 }  // namespace thinobs

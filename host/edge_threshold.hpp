@@ -19,6 +19,8 @@ class EdgeThreshold {
   const EdgeParams& params() const { return params_; }
   // After a frame gave `edge_count` edges: the thresholds for the next one.
   void update(int edge_count);
+  // Is the count within 25 % of the target (always, with fixed thresholds)?
+  bool near_target(int edge_count) const;
 
  private:
   EdgeParams params_;

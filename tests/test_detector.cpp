@@ -1,6 +1,8 @@
 // The detector end to end on a generated sequence (stereo mode, ref backend).
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "fixtures.hpp"
 #include "host/io/csv.hpp"
 #include "tools/eval/evaluate.hpp"
@@ -90,6 +92,25 @@ TEST(Detector, MonoRefusesASequenceWithoutOdometry) {
     EXPECT_NE(std::string(e.what()).find("odom0"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(test::scratch("det_mono_refused") / "frames.csv")) << "refused before any work";
+}
+
+TEST(Detector, FirstFrameHasAboutTheTargetEdgeCount) {
+  // The threshold controller works frame to frame; on the first frame the
+  // detector repeats it on the same image, so that a single frame (a real
+  // picture, here the Middlebury Aloe pair) does not get 4x its edges.
+  const std::string dir = std::string(THINOBS_TEST_DATA) + "/middlebury-aloe/";
+  StereoInput in;
+  in.left = cv::imread(dir + "aloeL.jpg", cv::IMREAD_GRAYSCALE);
+  in.right = cv::imread(dir + "aloeR.jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(in.left.empty() || in.right.empty());
+  RectifiedGeometry g;
+  g.width = in.left.cols, g.height = in.left.rows, g.fx = g.fy = 3740, g.cx = (g.width - 1) / 2.0,
+  g.cy = (g.height - 1) / 2.0, g.baseline = 0.16;
+  Detector det(DetectorConfig{}, g);
+  const FrameResult r = det.process(in);
+  const double target = DetectorConfig{}.threshold.target_edges * (double(g.width) * g.height / (640.0 * 480.0));
+  EXPECT_GT(r.edges.size(), 0.8 * target);
+  EXPECT_LT(r.edges.size(), 1.25 * target);
 }
 
 TEST(Detector, RefusesWhatItCannotDo) {

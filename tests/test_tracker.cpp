@@ -139,7 +139,7 @@ TEST(Tracker, DenseEdgeMapsDoNotPullTheMotionShort) {
 
 TEST(Tracker, TrueDepthsOnRenderedFramesGiveTheForwardMotion) {
   // Real edges of rendered 640x480 frames, each given its ground-truth depth:
-  // what is left is the matching's own error (0.996 here, docs/RESULTS.md);
+  // what is left is the matching's own error (0.978 here, docs/RESULTS.md);
   // more than 3 % would be a bias.
   const Sequence seq = Sequence::open(test::generated("pole", 14, 640, 480));
   const RectifiedGeometry& g = seq.geometry();
