@@ -273,7 +273,9 @@ FrameResult Detector::process(const StereoInput& frame) {
       label_in.push_back({edges[i].x, edges[i].y, edges[i].rho, edges[i].sigma, edges[i].frames});
       which.push_back(i);
     }
-  const std::vector<bool> obstacle = label_obstacles(label_in, geometry_, config_.volume, config_.labels);
+  LabelParams label_params = config_.labels;
+  if (config_.mode == Mode::mono) label_params.depth_sigma_th = config_.mono_depth_sigma_th;
+  const std::vector<bool> obstacle = label_obstacles(label_in, geometry_, config_.volume, label_params);
   double nearest = 1e30;
   for (std::size_t k = 0; k < which.size(); ++k) {
     if (!obstacle[k]) continue;

@@ -48,6 +48,10 @@ struct DetectorConfig {
   double mono_track_sigma = 0.05;
   int mono_effective_edges = 10;
   int mono_temporal_frames = 10;         // mono: the temporal search looks this many frames back
+  // Mono: labels.depth_sigma_th in mono [m]. One camera's depths err more
+  // (obstacle median error 16 px against stereo's 1.3), so it asks for more
+  // certainty (RESULTS.md: at 0.11 m, false alarms 14 -> 20 %).
+  double mono_depth_sigma_th = 0.05;
   // Stereo: the temporal search looks this many frames back (the paper: 1).
   // Edges along the baseline get their depth from it alone, and forward
   // motion gives them little parallax per frame; 4 frames at 20 Hz are 0.2 s

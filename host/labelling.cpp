@@ -10,7 +10,7 @@ std::vector<bool> label_obstacles(const std::vector<LabelEdge>& edges, const Rec
   int count = 0;
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const LabelEdge& e = edges[i];
-    if (!(e.sigma < p.sigma_th) || !(e.frames > p.t_th) || !(e.rho > 0)) continue;
+    if (!(e.rho > 0) || !(e.sigma < p.depth_sigma_th * e.rho * e.rho) || !(e.frames > p.t_th)) continue;
     if (!volume.contains(g.back_project(e.x, e.y, 1.0 / e.rho))) continue;
     obstacle[i] = true;
     ++count;

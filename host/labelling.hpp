@@ -1,8 +1,16 @@
 #pragma once
 // Obstacle labelling (paper Algorithm 1) and the vision alarm: an edge is an
-// obstacle when its depth is certain (sigma < sigma_th), it was matched in more
-// than t_th frames and its 3-D point lies in S; when the count is between
-// cnt_l and cnt_h, small connected groups of obstacle edges are dropped.
+// obstacle when its depth is certain, it was matched in more than t_th frames
+// and its 3-D point lies in S; when the count is between cnt_l and cnt_h,
+// small connected groups of obstacle edges are dropped.
+//
+// "Certain" is a bound on the depth's sigma in metres (sigma_rho / rho^2),
+// where the paper bounds the inverse depth's (sigma_th): whether an edge lies
+// in S is a question in metres, and a fixed sigma_rho asks 4.5 times more of
+// an edge at 0.7 m than of one at 1.5 m. The default, 0.11 m, is the paper's
+// sigma_th of 0.05 1/m at S's far end (1.5 m); nearer edges may be less
+// certain in inverse depth (RESULTS.md: on the standard set label recall
+// 0.64 -> 0.71, hit rate 0.92 -> 0.95, false alarms 1.5 % both).
 #include <vector>
 
 #include "host/types.hpp"
@@ -10,7 +18,7 @@
 namespace thinobs {
 
 struct LabelParams {
-  double sigma_th = 0.05;  // [1/m]: standard deviation of the inverse depth
+  double depth_sigma_th = 0.11;  // [m]: standard deviation of the depth (sigma_rho / rho^2)
   int t_th = 2;            // frames an edge must have been matched in (more than this)
   int cnt_l = 20, cnt_h = 4000;  // filter small components only between these counts
   int n_t = 4;             // neighbourhood: L1 distance under n_t, on an image shrunk by n_t

@@ -129,8 +129,13 @@ struct SearchRequest {
 
 // Where a candidate edge lies along a request's line: where the line crosses
 // the candidate's edge (the line through its subpixel crossing, normal to its
-// gradient); where the two run within 60 degrees of parallel that crossing is
-// ill-posed and the crossing's projection onto the line stands in.
+// gradient). At a shallow angle that crossing moves by the edge's position
+// error over cos(angle), and the searches weight it so (the aperture factor);
+// it still holds the depth of an edge near a search line's direction (a cable
+// at camera height). Only within kParallelCos of parallel, where a tenth of a
+// pixel across would move it a pixel along, the crossing's projection onto the
+// line stands in.
+constexpr float kParallelCos = 0.1f;  // about 84 degrees between the line and the edge's normal
 inline float position_on_segment(const SearchRequest& r, const EdgePixel& c) {
   const float ox = c.sx - r.origin_x, oy = c.sy - r.origin_y;
   const float m = std::sqrt(c.gx * c.gx + c.gy * c.gy);
@@ -138,7 +143,7 @@ inline float position_on_segment(const SearchRequest& r, const EdgePixel& c) {
   if (!(m > 0.0f)) return along;
   const float nx = c.gx / m, ny = c.gy / m;
   const float cos = r.dir_x * nx + r.dir_y * ny;
-  if (std::abs(cos) < 0.5f) return along;
+  if (std::abs(cos) < kParallelCos) return along;
   return (ox * nx + oy * ny) / cos;
 }
 

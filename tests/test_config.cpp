@@ -8,12 +8,12 @@ using namespace thinobs;
 TEST(Config, DefaultsWrittenOutReadBackTheSame) {
   const auto dir = test::scratch("config_roundtrip");
   DetectorConfig c;
-  c.labels.sigma_th = 0.0375;
+  c.labels.depth_sigma_th = 0.0375;
   c.tracker.max_iterations = 7;
   test::write_file(dir / "all.yaml", config_yaml(c));
   DetectorConfig r;
   EXPECT_TRUE(load_config(dir / "all.yaml", r)) << "the full file names a volume";
-  EXPECT_EQ(r.labels.sigma_th, 0.0375);
+  EXPECT_EQ(r.labels.depth_sigma_th, 0.0375);
   EXPECT_EQ(r.tracker.max_iterations, 7);
   EXPECT_EQ(config_yaml(r), config_yaml(c));
 }

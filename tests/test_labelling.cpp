@@ -35,6 +35,15 @@ TEST(Labelling, StableEdgesInsideTheVolumeAreObstacles) {
   for (std::size_t i = 60; i < e.size(); ++i) EXPECT_FALSE(o[i]) << i;
 }
 
+TEST(Labelling, CertaintyIsTheDepthsSigmaInMetres) {
+  auto e = wire();  // joined to the wire's component, so that only certainty decides
+  e.push_back(at(310, 240, 0.5, 0.3));   // sigma_z = 0.3 * 0.5^2 = 0.075 m: certain though sigma_rho is 6x the paper's 0.05
+  e.push_back(at(311, 240, 1.4, 0.06));  // sigma_z = 0.06 * 1.4^2 = 0.118 m: not
+  const auto o = label_obstacles(e, geometry(), kVolume, {});
+  EXPECT_TRUE(o[60]);
+  EXPECT_FALSE(o[61]);
+}
+
 TEST(Labelling, SmallComponentsAreDroppedOnlyBetweenTheCounts) {
   auto e = wire();
   // Three stray edges, far apart from each other and from the wire, all inside S.

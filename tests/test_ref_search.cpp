@@ -70,6 +70,28 @@ TEST(RefSearch, ACandidateSitsAtItsSubpixelCrossing) {
   EXPECT_NEAR(r[0].mean_t, 10.5f, 1e-5);
 }
 
+TEST(RefSearch, AShallowEdgeGivesItsCrossingAParallelOneItsProjection) {
+  // An edge through (10, 2.5) meets row 2 where (x - 10) nx + (2 - 2.5) ny = 0.
+  const auto on_row_2 = [](float nx, float ny) {
+    EdgeMap s = lines(30, 5, {});
+    const float m = 14.0f / std::sqrt(nx * nx + ny * ny);
+    EdgePixel p = edge_pixel(10, 2, nx * m, ny * m);
+    p.sy = 2.5f;
+    s.mask(2, 10) = 255, s.index(2, 10) = 0, s.edges.push_back(p);
+    SearchRequest q = along_row(2, 0, 29, p.gx);
+    q.gy = p.gy;
+    return run(s, {q})[0];
+  };
+  // Normal (1, 4), 76 degrees from the row: the crossing, x = 12, two pixels from the edge pixel.
+  const SearchResult shallow = on_row_2(1.0f, 4.0f);
+  ASSERT_EQ(shallow.count, 1);
+  EXPECT_NEAR(shallow.mean_t, 12.0f, 1e-4);
+  // Normal (1, 20), 87 degrees: the crossing (x = 20) is lost in noise; the projection, x = 10.
+  const SearchResult parallel = on_row_2(1.0f, 20.0f);
+  ASSERT_EQ(parallel.count, 1);
+  EXPECT_NEAR(parallel.mean_t, 10.0f, 1e-4);
+}
+
 TEST(RefSearch, ChecksRejectWrongDirectionAndMagnitude) {
   const EdgeMap e = lines(40, 5, {{5, -20.0f}, {10, 20.0f}, {15, 50.0f}, {20, 9.0f}, {25, 39.0f}});
   // Query gradient 20: 5 is reversed, 15 is 2.5x, 20 is under half, 25 is within 2x.
