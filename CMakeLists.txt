@@ -15,6 +15,7 @@ option(THINOBS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(THINOBS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 include(cmake/Warnings.cmake)
+include(cmake/SimdArch.cmake)
 # No fused multiply-add contraction: the backends must round alike, so that
 # float decisions (which pixel a search visits) agree bit for bit.
 add_compile_options(-ffp-contract=off)
@@ -25,9 +26,11 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(xsimd 8 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)  # simd/: its stages over all cores
 
 # The library a robot links: data types, the data contract, rectification,
-# the sonar rule, the data-parallel stages (ref/ so far) and, later, the detector.
+# the sonar rule, the data-parallel stages (ref/ and simd/) and the detector.
 add_library(thinobs STATIC
   host/io/csv.cpp
   host/io/pfm.cpp
@@ -49,9 +52,16 @@ add_library(thinobs STATIC
   ref/distance.cpp
   ref/search.cpp
   ref/backend.cpp
+  simd/edges.cpp
+  simd/distance.cpp
+  simd/search.cpp
+  simd/backend.cpp
+  host/backend.cpp
 )
 target_include_directories(thinobs PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(thinobs PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(thinobs PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+# Headers only: Debian's xsimd target names an "xtl" library that does not exist.
+target_include_directories(thinobs SYSTEM PUBLIC ${xsimd_INCLUDE_DIRS})
 thinobs_warnings(thinobs)
 
 # The tools around the detector: scene generator, evaluator, SGBM baseline.

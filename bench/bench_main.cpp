@@ -2,6 +2,7 @@
 // stereo frame under 1 s) and OpenCV StereoSGBM, the baseline every detector
 // backend is compared with on the same frames.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <map>
 
@@ -90,13 +91,14 @@ const std::vector<Frame>& sequence(int w, int h) {
   return frames;
 }
 
-// The whole detector (ref backend) over the 8 frames; time per frame. Mono
+// The whole detector on one backend over the 8 frames; time per frame. Mono
 // gets the true motion as its odometry prior, as odom0 would give it.
-void BM_DetectorRef(benchmark::State& state) {
+void BM_Detector(benchmark::State& state, const std::string& backend) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
   const auto& frames = sequence(w, h);
   const RectifiedGeometry g = synth::CameraRig::ground_robot(w, h).geometry();
   DetectorConfig config;
+  config.backend = backend;
   config.mode = state.range(2) ? Mode::mono : Mode::stereo;
   StageTimes sum;
   double edges = 0;
@@ -131,15 +133,17 @@ void BM_DetectorRef(benchmark::State& state) {
   state.counters["stereo_ms"] = sum.stereo / n;
   state.counters["label_ms"] = sum.labelling / n;
   state.counters["edges"] = edges / processed;
+  // The process's peak so far (rendering included): run one size alone for its own peak.
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["peak_rss_mb"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
-BENCHMARK(BM_DetectorRef)
-    ->ArgNames({"w", "h", "mono"})
-    ->Args({640, 480, 0})
-    ->Args({1280, 720, 0})
-    ->Args({640, 480, 1})
-    ->Args({1280, 720, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+void detector_sizes(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"w", "h", "mono"})->Args({640, 480, 0})->Args({1280, 720, 0})->Args({640, 480, 1})->Args({1280, 720, 1});
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+BENCHMARK_CAPTURE(BM_Detector, ref, std::string("ref"))->Apply(detector_sizes);
+BENCHMARK_CAPTURE(BM_Detector, simd, std::string("simd"))->Apply(detector_sizes);
 
 }  // namespace
 

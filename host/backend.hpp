@@ -21,7 +21,12 @@ class Backend {
                       std::vector<SearchResult>& out) = 0;
 };
 
-// "ref" (more to come: "simd", "opencl"). Throws std::invalid_argument for an unknown name.
+// "simd" (the default on a CPU) or "ref" ("opencl" to come). Throws
+// std::invalid_argument for an unknown name.
 std::unique_ptr<Backend> make_backend(const std::string& name);
+
+// The factories make_backend chooses from (ref/backend.cpp, simd/backend.cpp).
+std::unique_ptr<Backend> make_ref_backend();
+std::unique_ptr<Backend> make_simd_backend();
 
 }  // namespace thinobs

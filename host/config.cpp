@@ -104,6 +104,7 @@ bool load_config(const std::filesystem::path& file, DetectorConfig& config) {
         if (v != "stereo" && v != "mono") throw InputError::at(file, line_of(section.second), "mode: stereo or mono");
         config.mode = v == "mono" ? Mode::mono : Mode::stereo;
       } else {
+        if (v != "simd" && v != "ref") throw InputError::at(file, line_of(section.second), "backend: simd or ref");
         config.backend = v;
       }
       continue;

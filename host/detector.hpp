@@ -27,7 +27,7 @@ enum class Mode { stereo, mono };
 struct DetectorConfig {
   DetectorConfig() { threshold.target_edges = 12000; }  // REBVO's 12,000-16,000 at 640x480
   Mode mode = Mode::stereo;
-  std::string backend = "ref";
+  std::string backend = "simd";  // simd (the CPU default) or ref (the reference, for reading)
   EdgeParams edges;
   ThresholdControl threshold;           // its target_edges is per 640x480 and scaled with the image area
   SearchParams search;

@@ -1,6 +1,4 @@
 // The reference backend: the stages of ref/ behind the Backend interface.
-#include <stdexcept>
-
 #include "host/backend.hpp"
 #include "ref/distance.hpp"
 #include "ref/edges.hpp"
@@ -23,9 +21,6 @@ class RefBackend final : public Backend {
 
 }  // namespace
 
-std::unique_ptr<Backend> make_backend(const std::string& name) {
-  if (name == "ref") return std::make_unique<RefBackend>();
-  throw std::invalid_argument("unknown backend '" + name + "' (available: ref)");
-}
+std::unique_ptr<Backend> make_ref_backend() { return std::make_unique<RefBackend>(); }
 
 }  // namespace thinobs

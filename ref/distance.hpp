@@ -9,4 +9,12 @@ namespace thinobs::ref {
 
 void distance(const EdgeMap& edges, DistanceField& out);
 
+// "No edge in this column": large, yet sums stay in 32 bits.
+constexpr int kFarSquared = 1 << 29;
+
+// Phase 2 for one row, shared with simd/ (it is serial along the row): for
+// each x in [0, W), the column i minimising (x - i)^2 + G[i] (ties broken the
+// same way for every caller) and that minimum. s, t: scratch of W ints each.
+void lower_envelope(const int* G, int W, int* s, int* t, int* argmin, int* minimum);
+
 }  // namespace thinobs::ref

@@ -1,4 +1,4 @@
-// The detector end to end on a generated sequence (stereo mode, ref backend).
+// The detector end to end on a generated sequence (the default backend, simd).
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>

@@ -33,7 +33,7 @@ int run_demo(const fs::path& out) {
   so.overlay = true;
   baseline::run_sgbm(seq, run_dir, so, progress_line("  sgbm"));
 
-  std::cout << "Running the thin-obstacle detector (stereo, reference backend) ...\n";
+  std::cout << "Running the thin-obstacle detector (stereo, simd backend) ...\n";
   RunOptions ro;
   ro.overlay = true;
   run_detector(seq, det_dir, ro, progress_line("  thinobs"));

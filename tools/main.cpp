@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("SEQ", run_seq, "sequence folder")->required();
   run_cmd->add_option("-o,--out", run_out, "results folder")->required();
   run_cmd->add_option("--mode", run_mode, "stereo or mono")->check(CLI::IsMember({"stereo", "mono"}));
-  run_cmd->add_option("--backend", run_backend, "data-parallel backend")->check(CLI::IsMember({"ref"}));
+  run_cmd->add_option("--backend", run_backend, "data-parallel backend: simd (default) or ref")->check(CLI::IsMember({"simd", "ref"}));
   run_cmd->add_flag("--overlay", run_overlay, "write overlay pictures");
   run_cmd->add_option("--config", run_config, "YAML configuration (see `thinobs config`); the options above override it");
 

@@ -1,0 +1,33 @@
+// The SIMD backend: the stages of simd/ behind the Backend interface, with
+// the buffers they keep from frame to frame.
+#include "host/backend.hpp"
+#include "simd/distance.hpp"
+#include "simd/edges.hpp"
+#include "simd/lanes.hpp"
+#include "simd/search.hpp"
+
+namespace thinobs {
+
+namespace {
+
+class SimdBackend final : public Backend {
+ public:
+  std::string name() const override { return "simd"; }
+  void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) override { simd::edges(grey, plan, out, edges_); }
+  void distance(const EdgeMap& edges, DistanceField& out) override { simd::distance(edges, out, distance_); }
+  void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
+              std::vector<SearchResult>& out) override {
+    simd::search(target, requests, params, out, search_);
+  }
+
+ private:
+  simd::EdgeWorkspace edges_;
+  simd::DistanceWorkspace distance_;
+  simd::SearchWorkspace search_;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> make_simd_backend() { return std::make_unique<SimdBackend>(); }
+
+}  // namespace thinobs

@@ -1,0 +1,222 @@
+#include "simd/edges.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+
+#include "simd/lanes.hpp"
+
+namespace thinobs::simd {
+
+namespace {
+
+// Row pass: dst[x] = sum_k taps[k] src[x + k], src padded by the radius on the
+// left. The taps are symmetric, so pairs share a multiply (exact in integers).
+void convolve_row(const std::int32_t* src, const std::vector<int>& taps, int n, std::int32_t* dst) {
+  const int r = static_cast<int>(taps.size()) / 2;
+  int x = 0;
+  for (; x + kLanes <= n; x += kLanes) {
+    Lanes sum = Lanes(taps[r]) * Lanes::load_unaligned(src + x + r);
+    for (int k = 0; k < r; ++k)
+      sum += Lanes(taps[k]) * (Lanes::load_unaligned(src + x + k) + Lanes::load_unaligned(src + x + 2 * r - k));
+    sum.store_unaligned(dst + x);
+  }
+  for (; x < n; ++x) {
+    std::int32_t sum = taps[r] * src[x + r];
+    for (int k = 0; k < r; ++k) sum += taps[k] * (src[x + k] + src[x + 2 * r - k]);
+    dst[x] = sum;
+  }
+}
+
+// Column pass at row y: sum_k taps[k] rows(clamp(y + k - r), x), rounded half
+// up to kBlurBits fractional bits.
+struct ColumnPass {
+  const std::vector<int>& taps;
+  const std::int32_t* rows;
+  int width, height;
+  const std::int32_t* row(int y) const { return rows + static_cast<std::ptrdiff_t>(std::clamp(y, 0, height - 1)) * width; }
+  static constexpr int kShift = 2 * EdgePlan::kTapBits - EdgePlan::kBlurBits;
+  Lanes at(int y, int x) const {
+    const int r = static_cast<int>(taps.size()) / 2;
+    Lanes sum = Lanes(taps[r]) * Lanes::load_unaligned(row(y) + x);
+    for (int k = 0; k < r; ++k)
+      sum += Lanes(taps[k]) * (Lanes::load_unaligned(row(y + k - r) + x) + Lanes::load_unaligned(row(y + r - k) + x));
+    return (sum + Lanes(1 << (kShift - 1))) >> kShift;
+  }
+  std::int32_t at_scalar(int y, int x) const {
+    const int r = static_cast<int>(taps.size()) / 2;
+    std::int32_t sum = taps[r] * row(y)[x];
+    for (int k = 0; k < r; ++k) sum += taps[k] * (row(y + k - r)[x] + row(y + r - k)[x]);
+    return (sum + (1 << (kShift - 1))) >> kShift;
+  }
+};
+
+void replicate_border(std::int32_t* padded_row, int width) {
+  padded_row[0] = padded_row[1];
+  padded_row[width + 1] = padded_row[width];
+}
+
+// The crossing test and the thresholds of ref::edges, lane by lane: a zero
+// crossing lies between 4-neighbours of opposite sign, and of the pair the
+// pixel nearer to zero takes it (the left or upper one on a tie, so a right or
+// lower neighbour wins ties: "first"). Replicated borders make an outside
+// neighbour equal to the pixel, which never crosses, as in the reference.
+template <class V, class Abs, class Select>
+V level_of(V d, V left, V right, V up, V down, V gx, V gy, V high, V low, Abs abs, Select select) {
+  const V zero(0), ad = abs(d);
+  const auto positive = d >= zero;
+  const auto crosses = [&](V e, bool first) {
+    const V ae = abs(e);
+    return ((e >= zero) != positive) && (first ? ad <= ae : ad < ae);
+  };
+  const auto crossing = crosses(left, false) || crosses(right, true) || crosses(up, false) || crosses(down, true);
+  const V m2 = gx * gx + gy * gy;
+  return select(crossing, select(m2 >= high, V(2), select(m2 >= low, V(1), zero)), zero);
+}
+
+}  // namespace
+
+void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorkspace& ws) {
+  const int W = grey.cols, H = grey.rows, S = W + 2;
+  const int r0 = static_cast<int>(plan.taps0.size()) / 2, r1 = static_cast<int>(plan.taps1.size()) / 2, rmax = std::max(r0, r1);
+  const int threads = omp_get_max_threads();
+  if (ws.width != W || ws.height != H || static_cast<int>(ws.padded.size()) != threads) {
+    ws.width = W, ws.height = H, ws.stride = S;
+    const std::size_t n = static_cast<std::size_t>(W) * H;
+    ws.rows0.assign(n, 0), ws.rows1.assign(n, 0);
+    ws.blur0.assign(static_cast<std::size_t>(S) * H, 0), ws.dog.assign(static_cast<std::size_t>(S) * H, 0);
+    ws.level.assign(n, 0);
+    ws.padded.assign(threads, {});
+    ws.band_edges.assign(threads, {});
+  }
+  for (auto& p : ws.padded) p.resize(static_cast<std::size_t>(W) + 2 * rmax);
+  if (W == 0 || H == 0) {
+    out.mask.create(H, W), out.index.create(H, W), out.edges.clear(), out.strong = 0;
+    return;
+  }
+
+  // 1. Row passes of both blurs.
+#pragma omp parallel for schedule(static)
+  for (int y = 0; y < H; ++y) {
+    std::int32_t* pad = ws.padded[omp_get_thread_num()].data();
+    const std::uint8_t* g = grey.ptr<std::uint8_t>(y);
+    for (int x = -rmax; x < W + rmax; ++x) pad[x + rmax] = g[std::clamp(x, 0, W - 1)];
+    const std::size_t row = static_cast<std::size_t>(y) * W;
+    convolve_row(pad + rmax - r0, plan.taps0, W, ws.rows0.data() + row);
+    convolve_row(pad + rmax - r1, plan.taps1, W, ws.rows1.data() + row);
+  }
+
+  // 2. Column passes; the coarser blur only lives on in the DoG.
+  const ColumnPass pass0{plan.taps0, ws.rows0.data(), W, H}, pass1{plan.taps1, ws.rows1.data(), W, H};
+#pragma omp parallel for schedule(static)
+  for (int y = 0; y < H; ++y) {
+    std::int32_t* b0 = ws.blur0.data() + static_cast<std::size_t>(y) * S;
+    std::int32_t* dog = ws.dog.data() + static_cast<std::size_t>(y) * S;
+    int x = 0;
+    for (; x + kLanes <= W; x += kLanes) {
+      const Lanes v0 = pass0.at(y, x);
+      v0.store_unaligned(b0 + 1 + x);
+      (pass1.at(y, x) - v0).store_unaligned(dog + 1 + x);
+    }
+    for (; x < W; ++x) {
+      b0[1 + x] = pass0.at_scalar(y, x);
+      dog[1 + x] = pass1.at_scalar(y, x) - b0[1 + x];
+    }
+    replicate_border(b0, W);
+    replicate_border(dog, W);
+  }
+
+  // 3. Crossings, gradients and thresholds.
+  const auto padded_row = [&](const std::vector<std::int32_t>& a, int y) {
+    return a.data() + static_cast<std::size_t>(std::clamp(y, 0, H - 1)) * S + 1;
+  };
+#pragma omp parallel for schedule(static)
+  for (int y = 0; y < H; ++y) {
+    const std::int32_t *dc = padded_row(ws.dog, y), *du = padded_row(ws.dog, y - 1), *dd = padded_row(ws.dog, y + 1);
+    const std::int32_t *bc = padded_row(ws.blur0, y), *bu = padded_row(ws.blur0, y - 1), *bd = padded_row(ws.blur0, y + 1);
+    std::uint8_t* level = ws.level.data() + static_cast<std::size_t>(y) * W;
+    const Lanes high(plan.high_sq), low(plan.low_sq);
+    const auto lanes_abs = [](Lanes v) { return xsimd::abs(v); };
+    const auto lanes_select = [](auto m, Lanes a, Lanes b) { return xsimd::select(m, a, b); };
+    int x = 0;
+    alignas(64) std::int32_t lv[kLanes];
+    for (; x + kLanes <= W; x += kLanes) {
+      const auto L = [](const std::int32_t* p) { return Lanes::load_unaligned(p); };
+      const Lanes v = level_of(L(dc + x), L(dc + x - 1), L(dc + x + 1), L(du + x), L(dd + x), L(bc + x + 1) - L(bc + x - 1),
+                               L(bd + x) - L(bu + x), high, low, lanes_abs, lanes_select);
+      v.store_aligned(lv);
+      for (int k = 0; k < kLanes; ++k) level[x + k] = static_cast<std::uint8_t>(lv[k]);
+    }
+    for (; x < W; ++x) {
+      const auto scalar_abs = [](std::int32_t v) { return v < 0 ? -v : v; };
+      const auto scalar_select = [](bool m, std::int32_t a, std::int32_t b) { return m ? a : b; };
+      level[x] = static_cast<std::uint8_t>(level_of<std::int32_t>(dc[x], dc[x - 1], dc[x + 1], du[x], dd[x], bc[x + 1] - bc[x - 1],
+                                                                  bd[x] - bu[x], plan.high_sq, plan.low_sq, scalar_abs, scalar_select));
+    }
+  }
+
+  // 4. Hysteresis: grow from the strong pixels through 8-connected candidates.
+  // The set reached does not depend on the order, so a depth-first stack
+  // gives the reference's breadth-first result.
+  out.mask.create(H, W);
+  out.mask.setTo(0);
+  ws.stack.clear();
+  for (int i = 0; i < W * H; ++i)
+    if (ws.level[i] == 2) {
+      out.mask.data[i] = 255;
+      ws.stack.push_back(i);
+    }
+  out.strong = static_cast<int>(ws.stack.size());
+  while (!ws.stack.empty()) {
+    const int i = ws.stack.back();
+    ws.stack.pop_back();
+    const int px = i % W, py = i / W;
+    for (int y = std::max(py - 1, 0); y <= std::min(py + 1, H - 1); ++y)
+      for (int x = std::max(px - 1, 0); x <= std::min(px + 1, W - 1); ++x) {
+        const int j = y * W + x;
+        if (out.mask.data[j] || ws.level[j] == 0) continue;
+        out.mask.data[j] = 255;
+        ws.stack.push_back(j);
+      }
+  }
+
+  // 5. The edge list in raster order: each band lists its own, then they are joined.
+  const int bands = threads;
+  const float scale = static_cast<float>(EdgePlan::kGradientScale);
+#pragma omp parallel for schedule(static, 1)
+  for (int b = 0; b < bands; ++b) {
+    std::vector<EdgePixel>& list = ws.band_edges[b];
+    list.clear();
+    for (int y = H * b / bands; y < H * (b + 1) / bands; ++y) {
+      const std::int32_t *dc = padded_row(ws.dog, y), *du = padded_row(ws.dog, y - 1), *dd = padded_row(ws.dog, y + 1);
+      const std::int32_t *bc = padded_row(ws.blur0, y), *bu = padded_row(ws.blur0, y - 1), *bd = padded_row(ws.blur0, y + 1);
+      const std::uint8_t* mask = out.mask.ptr<std::uint8_t>(y);
+      for (int x = 0; x < W; ++x) {
+        if (!mask[x]) continue;
+        EdgePixel e;
+        e.x = x, e.y = y;
+        subpixel_crossing(x, y, dc[x], dc[x - 1], dc[x + 1], du[x], dd[x], e.sx, e.sy);
+        e.gx = static_cast<float>(bc[x + 1] - bc[x - 1]) / scale;
+        e.gy = static_cast<float>(bd[x] - bu[x]) / scale;
+        e.magnitude = std::sqrt(e.gx * e.gx + e.gy * e.gy);
+        list.push_back(e);
+      }
+    }
+  }
+  std::size_t total = 0;
+  for (const auto& list : ws.band_edges) total += list.size();
+  out.edges.resize(total);
+  out.index.create(H, W);
+#pragma omp parallel for schedule(static, 1)
+  for (int b = 0; b < bands; ++b) {
+    std::size_t offset = 0;
+    for (int k = 0; k < b; ++k) offset += ws.band_edges[k].size();
+    for (int y = H * b / bands; y < H * (b + 1) / bands; ++y) std::fill_n(out.index.ptr<int>(y), W, -1);
+    for (const EdgePixel& e : ws.band_edges[b]) {
+      out.index(e.y, e.x) = static_cast<int>(offset);
+      out.edges[offset++] = e;
+    }
+  }
+}
+
+}  // namespace thinobs::simd

@@ -1,0 +1,24 @@
+#pragma once
+// SIMD stage 1, edges: the same integer steps as ref/edges.cpp, on xsimd
+// batches of int32 lanes and over all cores (OpenMP rows). Its output equals
+// the reference's bit for bit (tests/test_simd.cpp).
+#include <vector>
+
+#include "host/stages.hpp"
+
+namespace thinobs::simd {
+
+// Buffers kept from frame to frame: after the first frame of a size, no allocation.
+struct EdgeWorkspace {
+  int width = 0, height = 0, stride = 0;  // stride: width + 2, one replicated column each side
+  std::vector<std::int32_t> rows0, rows1;  // the row passes of the two blurs
+  std::vector<std::int32_t> blur0, dog;    // the finer blur and the DoG, padded rows
+  std::vector<std::uint8_t> level;         // 0 nothing, 1 weak candidate, 2 strong
+  std::vector<std::int32_t> stack;         // hysteresis: pixels still to grow from
+  std::vector<std::vector<std::int32_t>> padded;     // per thread: one grey row with its border
+  std::vector<std::vector<EdgePixel>> band_edges;    // per row band: its edges, in raster order
+};
+
+void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorkspace& ws);
+
+}  // namespace thinobs::simd
