@@ -91,7 +91,10 @@ const std::vector<Frame>& sequence(int w, int h) {
   return frames;
 }
 
-// The whole detector on one backend over the 8 frames; time per frame. Mono
+// The whole detector on one backend, in its steady state: after a first pass
+// over the 8 frames (the first frame settles its thresholds, buffers grow),
+// the frames are processed back and forth (the robot backing up on the way
+// back), one FrameResult reused as a robot's loop would; time per frame. Mono
 // gets the true motion as its odometry prior, as odom0 would give it.
 void BM_Detector(benchmark::State& state, const std::string& backend) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
@@ -100,25 +103,35 @@ void BM_Detector(benchmark::State& state, const std::string& backend) {
   DetectorConfig config;
   config.backend = backend;
   config.mode = state.range(2) ? Mode::mono : Mode::stereo;
+  Detector det(config, g);
+  FrameResult r;
+  Timestamp t = 0;
+  std::size_t previous = 0;
+  const auto step = [&](std::size_t i) {
+    StereoInput in;
+    in.t = t += 50'000'000;
+    in.left = frames[i].left;
+    if (config.mode == Mode::stereo) in.right = frames[i].right;
+    if (config.mode == Mode::mono)
+      in.prior = MotionPrior{MotionPrior::Source::odometry, frames[i].T_world_left.inverse() * frames[previous].T_world_left};
+    det.process(in, r);
+    previous = i;
+  };
+  for (std::size_t i = 0; i < frames.size(); ++i) step(i);
   StageTimes sum;
   double edges = 0;
   std::int64_t processed = 0;
+  bool backwards = true;
   for (auto _ : state) {
-    Detector det(config, g);
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-      StereoInput in;
-      in.t = static_cast<Timestamp>(i) * 50'000'000;
-      in.left = frames[i].left;
-      if (config.mode == Mode::stereo) in.right = frames[i].right;
-      if (i > 0 && config.mode == Mode::mono)
-        in.prior = MotionPrior{MotionPrior::Source::odometry, frames[i].T_world_left.inverse() * frames[i - 1].T_world_left};
-      const FrameResult r = det.process(in);
+    for (std::size_t k = 1; k < frames.size(); ++k) {
+      step(backwards ? frames.size() - 1 - k : k);
       sum.edges += r.ms.edges, sum.distance += r.ms.distance, sum.tracking += r.ms.tracking;
       sum.mapping += r.ms.mapping, sum.temporal += r.ms.temporal, sum.stereo += r.ms.stereo;
       sum.labelling += r.ms.labelling;
       edges += static_cast<double>(r.edges.size());
       ++processed;
     }
+    backwards = !backwards;
   }
   state.counters["fps"] = benchmark::Counter(static_cast<double>(processed), benchmark::Counter::kIsRate);
   const double n = static_cast<double>(processed);

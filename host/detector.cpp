@@ -76,13 +76,10 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
   const Eigen::Isometry3d T = T_new_earlier.inverse();
   const RectifiedGeometry& g = geometry_;
   const auto project = [&](const Eigen::Vector3d& X) { return Eigen::Vector2d(g.fx * X.x() / X.z() + g.cx, g.fy * X.y() / X.z() + g.cy); };
-  struct Segment {
-    Eigen::Vector3d a, b;
-    double rho_lo, rho_hi;
-    Eigen::Vector2d p0, dir;
-  };
-  std::vector<Segment> segments(edges.size());
-  std::vector<std::size_t> which;
+  std::vector<Segment>& segments = segments_;
+  std::vector<std::size_t>& which = searched_;
+  segments.resize(edges.size());
+  which.clear();
   requests_.clear();
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const Eigen::Vector3d m((edges[i].sx - g.cx) / g.fx, (edges[i].sy - g.cy) / g.fy, 1.0);
@@ -138,8 +135,15 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
 }
 
 FrameResult Detector::process(const StereoInput& frame) {
-  const auto start = std::chrono::steady_clock::now();
   FrameResult r;
+  process(frame, r);
+  return r;
+}
+
+void Detector::process(const StereoInput& frame, FrameResult& r) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<DetectedEdge> edges = std::move(r.edges);  // its buffer, handed back at the end
+  r = FrameResult{};
   r.t = frame.t;
   if (frame.left.cols != geometry_.width || frame.left.rows != geometry_.height)
     throw std::invalid_argument("frame size differs from the geometry's");
@@ -165,10 +169,12 @@ FrameResult Detector::process(const StereoInput& frame) {
   backend_->distance(left_edges_, field_);
   r.ms.distance = ms_since(t0);
 
-  std::vector<DetectedEdge> edges(left_edges_.edges.size());
-  std::vector<InverseDepth> state(edges.size(), InverseDepth{0, 0});
+  edges.resize(left_edges_.edges.size());
+  std::vector<InverseDepth>& state = state_;
+  state.assign(edges.size(), InverseDepth{0, 0});
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const EdgePixel& e = left_edges_.edges[i];
+    edges[i] = DetectedEdge{};
     edges[i].x = e.x, edges[i].y = e.y, edges[i].sx = e.sx, edges[i].sy = e.sy, edges[i].gx = e.gx, edges[i].gy = e.gy;
   }
 
@@ -185,7 +191,8 @@ FrameResult Detector::process(const StereoInput& frame) {
     MotionPrior prior = frame.prior.value_or(MotionPrior{});
     if (prior.source == MotionPrior::Source::constant_velocity) prior.T_new_current = constant_velocity;
     if (prior.source == MotionPrior::Source::gyro) prior.T_new_current.translation() = constant_velocity.translation();
-    std::vector<TrackedEdge> tracked;
+    std::vector<TrackedEdge>& tracked = tracked_;
+    tracked.clear();
     // Only edges whose depth is known carry the pose: a guessed depth biases the
     // translation, and over a short step its uncertainty hardly shows in the image.
     const double max_sigma =
@@ -266,8 +273,10 @@ FrameResult Detector::process(const StereoInput& frame) {
 
   // 6. Labelling and alarms.
   t0 = std::chrono::steady_clock::now();
-  std::vector<LabelEdge> label_in;
-  std::vector<std::size_t> which;
+  std::vector<LabelEdge>& label_in = label_in_;
+  std::vector<std::size_t>& which = labelled_;
+  label_in.clear();
+  which.clear();
   for (std::size_t i = 0; i < edges.size(); ++i)
     if (edges[i].rho > 0) {
       label_in.push_back({edges[i].x, edges[i].y, edges[i].rho, edges[i].sigma, edges[i].frames});
@@ -275,7 +284,8 @@ FrameResult Detector::process(const StereoInput& frame) {
     }
   LabelParams label_params = config_.labels;
   if (config_.mode == Mode::mono) label_params.depth_sigma_th = config_.mono_depth_sigma_th;
-  const std::vector<bool> obstacle = label_obstacles(label_in, geometry_, config_.volume, label_params);
+  std::vector<bool>& obstacle = obstacle_;
+  label_obstacles(label_in, geometry_, config_.volume, label_params, obstacle);
   double nearest = 1e30;
   for (std::size_t k = 0; k < which.size(); ++k) {
     if (!obstacle[k]) continue;
@@ -307,7 +317,6 @@ FrameResult Detector::process(const StereoInput& frame) {
   have_previous_ = true;
   r.edges = std::move(edges);
   r.ms.total = ms_since(start);
-  return r;
 }
 
 }  // namespace thinobs

@@ -103,6 +103,10 @@ class Detector {
   Detector(const DetectorConfig& config, const RectifiedGeometry& geometry,
            const std::optional<SonarRing>& sonar_ring = std::nullopt);
   FrameResult process(const StereoInput& frame);
+  // The same into `out`, whose buffers (its edge list) are reused: a robot's
+  // loop that passes the same FrameResult each frame allocates nothing on the
+  // hot path once the first frames are done (docs/PERFORMANCE.md).
+  void process(const StereoInput& frame, FrameResult& out);
   const DetectorConfig& config() const { return config_; }
 
  private:
@@ -134,6 +138,17 @@ class Detector {
   DistanceField field_;
   std::vector<SearchRequest> requests_;
   std::vector<SearchResult> results_;
+  std::vector<InverseDepth> state_;            // the new edges' depth state while it is built
+  std::vector<TrackedEdge> tracked_;
+  struct Segment {                             // a temporal search's epipolar segment
+    Eigen::Vector3d a, b;
+    double rho_lo, rho_hi;
+    Eigen::Vector2d p0, dir;
+  };
+  std::vector<Segment> segments_;
+  std::vector<std::size_t> searched_, labelled_;  // which edges a request / a label input belongs to
+  std::vector<LabelEdge> label_in_;
+  std::vector<bool> obstacle_;
 };
 
 }  // namespace thinobs

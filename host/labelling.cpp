@@ -4,9 +4,9 @@
 
 namespace thinobs {
 
-std::vector<bool> label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry& g, const Volume& volume,
-                                  const LabelParams& p) {
-  std::vector<bool> obstacle(edges.size(), false);
+void label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry& g, const Volume& volume,
+                     const LabelParams& p, std::vector<bool>& obstacle) {
+  obstacle.assign(edges.size(), false);
   int count = 0;
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const LabelEdge& e = edges[i];
@@ -17,7 +17,6 @@ std::vector<bool> label_obstacles(const std::vector<LabelEdge>& edges, const Rec
   }
   // Few: probably no obstacle; many: surely one. Only in between is filtering worth its time.
   if (count >= p.cnt_l && count <= p.cnt_h) filter_small_components(edges, obstacle, g.width, g.height, p);
-  return obstacle;
 }
 
 void filter_small_components(const std::vector<LabelEdge>& edges, std::vector<bool>& obstacle, int width, int height,

@@ -36,9 +36,15 @@ struct LabelEdge {
   int frames = 0;       // t: frames the edge was matched in
 };
 
-// One flag per edge. width, height: the image's.
-std::vector<bool> label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry& g, const Volume& volume,
-                                  const LabelParams& p);
+// One flag per edge, into `obstacle` (its buffer reused).
+void label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry& g, const Volume& volume,
+                     const LabelParams& p, std::vector<bool>& obstacle);
+inline std::vector<bool> label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry& g,
+                                         const Volume& volume, const LabelParams& p) {
+  std::vector<bool> obstacle;
+  label_obstacles(edges, g, volume, p, obstacle);
+  return obstacle;
+}
 
 // FILTERSMALLCONNECTEDCOMPONENTS: clears the flags of components (cells of
 // n_t x n_t pixels, 8-connected) holding fewer than min_component obstacle edges.

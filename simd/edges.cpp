@@ -159,7 +159,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
   // The set reached does not depend on the order, so a depth-first stack
   // gives the reference's breadth-first result.
   out.mask.create(H, W);
-  out.mask.setTo(0);
+  std::fill(out.mask.data, out.mask.data + static_cast<std::size_t>(W) * H, std::uint8_t{0});  // (setTo allocates)
   ws.stack.clear();
   for (int i = 0; i < W * H; ++i)
     if (ws.level[i] == 2) {

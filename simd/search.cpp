@@ -33,6 +33,9 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
   alignas(64) float steps[kLanes];
   for (int k = 0; k < kLanes; ++k) steps[k] = static_cast<float>(k);
   const FloatLanes lane_steps = FloatLanes::load_aligned(steps);
+  alignas(64) std::int32_t bit_of[kLanes];
+  for (int k = 0; k < kLanes; ++k) bit_of[k] = 1 << k;
+  const Lanes lane_bit = Lanes::load_aligned(bit_of);
   const int* index = target.index.ptr<int>(0);
   const ref::CandidateCheck matches(params);
 
@@ -56,12 +59,13 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
         const auto visit = inside && !repeat;
         const Lanes offset = xsimd::select(visit, y * Lanes(W) + x, Lanes(0));
         const Lanes edge = xsimd::select(visit, Lanes::gather(index, offset), Lanes(-1));
-        if (!xsimd::any(edge >= Lanes(0))) continue;  // most groups of a segment hold no edge
+        // The lanes on an edge as bits, visited in lane order (few per group: no branch per lane).
+        unsigned bits = static_cast<unsigned>(xsimd::hadd(xsimd::select(edge >= Lanes(0), lane_bit, Lanes(0))));
+        if (!bits) continue;
         edge.store_aligned(found);
-        for (int lane = 0; lane < kLanes; ++lane) {
-          const int e = found[lane];
-          if (e >= 0 && matches(r, target.edges[e]))
-            ts.push_back(position_on_segment(r, target.edges[e]));
+        for (; bits; bits &= bits - 1) {
+          const EdgePixel& c = target.edges[found[__builtin_ctz(bits)]];
+          if (matches(r, c)) ts.push_back(position_on_segment(r, c));
         }
       }
     }

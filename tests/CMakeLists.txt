@@ -22,6 +22,7 @@ add_executable(thinobs_tests
   test_config.cpp
   test_detector.cpp
   test_simd.cpp
+  test_allocations.cpp
 )
 target_link_libraries(thinobs_tests PRIVATE thinobs_tools GTest::gtest_main)
 target_compile_definitions(thinobs_tests PRIVATE THINOBS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -36,6 +36,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
   double step_error = 0, travelled = 0;
   int steps = 0;
   Eigen::Isometry3d chained = Eigen::Isometry3d::Identity(), chained_truth = Eigen::Isometry3d::Identity();
+  FrameResult r;  // reused: its edge buffer is kept from frame to frame
   for (std::size_t i = 0; i < seq.frame_count(); ++i) {
     const auto frame = seq.load(i);
     if (!frame) {
@@ -48,7 +49,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     if (opt.config.mode == Mode::stereo) in.right = frame->right;
     if (previous) in.prior = priors.between(*previous, frame->t);
     while (next_sonar < seq.sonar().size() && seq.sonar()[next_sonar].t <= frame->t) in.sonar.push_back(seq.sonar()[next_sonar++]);
-    const FrameResult r = detector.process(in);
+    detector.process(in, r);
     if (previous) {
       const auto b0 = interpolate_pose(truth, *previous), b1 = interpolate_pose(truth, frame->t);
       if (b0 && b1) {
