@@ -52,7 +52,7 @@ void distance(const EdgeMap& edges, DistanceField& out, DistanceWorkspace& ws) {
     const std::size_t n = static_cast<std::size_t>(W) * H;
     ws.col_sq.assign(n, 0), ws.col_row.assign(n, 0);
     ws.above.assign(W, 0), ws.below.assign(W, 0);
-    ws.scratch.assign(threads, std::vector<int>(4 * static_cast<std::size_t>(W)));
+    ws.scratch.assign(threads, {std::vector<int>(4 * static_cast<std::size_t>(W))});
   }
   out.squared.create(H, W);
   out.nearest.create(H, W);
@@ -75,7 +75,7 @@ void distance(const EdgeMap& edges, DistanceField& out, DistanceWorkspace& ws) {
   // Phase 2: rows over the cores.
 #pragma omp parallel for schedule(static)
   for (int y = 0; y < H; ++y) {
-    int* s = ws.scratch[omp_get_thread_num()].data();
+    int* s = ws.scratch[omp_get_thread_num()].value.data();
     int *t = s + W, *argmin = t + W, *minimum = argmin + W;
     const std::int32_t* G = ws.col_sq.data() + static_cast<std::size_t>(y) * W;
     const std::int32_t* col_row = ws.col_row.data() + static_cast<std::size_t>(y) * W;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "host/stages.hpp"
+#include "simd/per_thread.hpp"
 
 namespace thinobs::simd {
 
@@ -13,7 +14,7 @@ struct DistanceWorkspace {
   int width = 0, height = 0;
   std::vector<std::int32_t> col_sq, col_row;  // phase 1: per pixel, its column's nearest edge
   std::vector<std::int32_t> above, below;     // phase 1: the running nearest edge row per column
-  std::vector<std::vector<int>> scratch;      // phase 2, per thread: s, t, argmin, minimum (4 W)
+  PerThreadVector<std::vector<int>> scratch;  // phase 2, per thread: s, t, argmin, minimum (4 W)
 };
 
 void distance(const EdgeMap& edges, DistanceField& out, DistanceWorkspace& ws);

@@ -89,7 +89,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
     ws.padded.assign(threads, {});
     ws.band_edges.assign(threads, {});
   }
-  for (auto& p : ws.padded) p.resize(static_cast<std::size_t>(W) + 2 * rmax);
+  for (auto& p : ws.padded) p.value.resize(static_cast<std::size_t>(W) + 2 * rmax);
   if (W == 0 || H == 0) {
     out.mask.create(H, W), out.index.create(H, W), out.edges.clear(), out.strong = 0;
     return;
@@ -98,7 +98,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
   // 1. Row passes of both blurs.
 #pragma omp parallel for schedule(static)
   for (int y = 0; y < H; ++y) {
-    std::int32_t* pad = ws.padded[omp_get_thread_num()].data();
+    std::int32_t* pad = ws.padded[omp_get_thread_num()].value.data();
     const std::uint8_t* g = grey.ptr<std::uint8_t>(y);
     for (int x = -rmax; x < W + rmax; ++x) pad[x + rmax] = g[std::clamp(x, 0, W - 1)];
     const std::size_t row = static_cast<std::size_t>(y) * W;
@@ -185,7 +185,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
   const float scale = static_cast<float>(EdgePlan::kGradientScale);
 #pragma omp parallel for schedule(static, 1)
   for (int b = 0; b < bands; ++b) {
-    std::vector<EdgePixel>& list = ws.band_edges[b];
+    std::vector<EdgePixel>& list = ws.band_edges[b].value;
     list.clear();
     for (int y = H * b / bands; y < H * (b + 1) / bands; ++y) {
       const std::int32_t *dc = padded_row(ws.dog, y), *du = padded_row(ws.dog, y - 1), *dd = padded_row(ws.dog, y + 1);
@@ -204,15 +204,15 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
     }
   }
   std::size_t total = 0;
-  for (const auto& list : ws.band_edges) total += list.size();
+  for (const auto& list : ws.band_edges) total += list.value.size();
   out.edges.resize(total);
   out.index.create(H, W);
 #pragma omp parallel for schedule(static, 1)
   for (int b = 0; b < bands; ++b) {
     std::size_t offset = 0;
-    for (int k = 0; k < b; ++k) offset += ws.band_edges[k].size();
+    for (int k = 0; k < b; ++k) offset += ws.band_edges[k].value.size();
     for (int y = H * b / bands; y < H * (b + 1) / bands; ++y) std::fill_n(out.index.ptr<int>(y), W, -1);
-    for (const EdgePixel& e : ws.band_edges[b]) {
+    for (const EdgePixel& e : ws.band_edges[b].value) {
       out.index(e.y, e.x) = static_cast<int>(offset);
       out.edges[offset++] = e;
     }

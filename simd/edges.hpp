@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "host/stages.hpp"
+#include "simd/per_thread.hpp"
 
 namespace thinobs::simd {
 
@@ -15,8 +16,8 @@ struct EdgeWorkspace {
   std::vector<std::int32_t> blur0, dog;    // the finer blur and the DoG, padded rows
   std::vector<std::uint8_t> level;         // 0 nothing, 1 weak candidate, 2 strong
   std::vector<std::int32_t> stack;         // hysteresis: pixels still to grow from
-  std::vector<std::vector<std::int32_t>> padded;     // per thread: one grey row with its border
-  std::vector<std::vector<EdgePixel>> band_edges;    // per row band: its edges, in raster order
+  PerThreadVector<std::vector<std::int32_t>> padded;  // per thread: one grey row with its border
+  PerThreadVector<std::vector<EdgePixel>> band_edges;  // per row band (one per thread): its edges, in raster order
 };
 
 void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorkspace& ws);

@@ -42,7 +42,7 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::size_t i = 0; i < requests.size(); ++i) {
     const SearchRequest& r = requests[i];
-    std::vector<float>& ts = ws.positions[omp_get_thread_num()];
+    std::vector<float>& ts = ws.positions[omp_get_thread_num()].value;
     ts.clear();
     if (r.t_max >= r.t_min) {
       const int steps_total = static_cast<int>(std::floor(r.t_max - r.t_min)) + 1;

@@ -7,11 +7,12 @@
 #include <vector>
 
 #include "host/stages.hpp"
+#include "simd/per_thread.hpp"
 
 namespace thinobs::simd {
 
 struct SearchWorkspace {
-  std::vector<std::vector<float>> positions;  // per thread: one request's candidate positions
+  PerThreadVector<std::vector<float>> positions;  // per thread: one request's candidate positions
 };
 
 void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,

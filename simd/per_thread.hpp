@@ -1,0 +1,18 @@
+#pragma once
+// One value per thread, each on its own cache lines: threads that grow their
+// own vectors side by side in one array would otherwise share the lines that
+// hold the vectors' end pointers, and every push_back would bounce them
+// between the cores (it cost the search a sixth of its time).
+#include <vector>
+
+namespace thinobs::simd {
+
+template <class T>
+struct alignas(64) PerThread {
+  T value;
+};
+
+template <class T>
+using PerThreadVector = std::vector<PerThread<T>>;
+
+}  // namespace thinobs::simd
