@@ -16,7 +16,7 @@ class Backend {
   virtual std::string name() const = 0;
 
   virtual void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) = 0;
-  virtual void distance(const EdgeMap& edges, DistanceField& out) = 0;
+  virtual void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out) = 0;
   virtual void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
                       std::vector<SearchResult>& out) = 0;
 };

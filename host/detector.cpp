@@ -166,7 +166,9 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   threshold_.update(static_cast<int>(left_edges_.edges.size()));
   r.ms.edges = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
-  backend_->distance(left_edges_, field_);
+  // The field is read no farther than the tracker's search radius and the propagation's match distance.
+  const DistanceParams reach{static_cast<int>(std::ceil(std::max(config_.tracker.search_radius_px, config_.propagate_match_px)))};
+  backend_->distance(left_edges_, reach, field_);
   r.ms.distance = ms_since(t0);
 
   edges.resize(left_edges_.edges.size());

@@ -105,9 +105,18 @@ inline double cos_deg(double degrees) { return std::cos(degrees * 3.141592653589
 
 // --- 2. distance -----------------------------------------------------------
 
+// The Euclidean distance transform is exact up to max_px and says "none"
+// beyond: every consumer looks no farther (the tracker's search radius,
+// propagation's match distance), and the bound makes the transform's row
+// phase a fixed window that lanes can sweep.
+struct DistanceParams {
+  int max_px = 10;
+};
+
 struct DistanceField {
-  cv::Mat1i squared;  // squared Euclidean distance to the nearest edge pixel (INT32_MAX with no edge)
-  cv::Mat1i nearest;  // index (into EdgeMap::edges) of that edge, -1 with no edge
+  cv::Mat1i squared;  // squared distance to the nearest edge pixel, at most max_px^2 (INT32_MAX: none that near)
+  cv::Mat1i nearest;  // index (into EdgeMap::edges) of that edge, -1 with none; on a tie the one in
+                      // the leftmost column, and in it the upper one
 };
 
 // --- 3. search -------------------------------------------------------------

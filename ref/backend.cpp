@@ -12,7 +12,9 @@ class RefBackend final : public Backend {
  public:
   std::string name() const override { return "ref"; }
   void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) override { ref::edges(grey, plan, out); }
-  void distance(const EdgeMap& edges, DistanceField& out) override { ref::distance(edges, out); }
+  void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out) override {
+    ref::distance(edges, params, out);
+  }
   void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
               std::vector<SearchResult>& out) override {
     ref::search(target, requests, params, out);

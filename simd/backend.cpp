@@ -14,7 +14,9 @@ class SimdBackend final : public Backend {
  public:
   std::string name() const override { return "simd"; }
   void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) override { simd::edges(grey, plan, out, edges_); }
-  void distance(const EdgeMap& edges, DistanceField& out) override { simd::distance(edges, out, distance_); }
+  void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out) override {
+    simd::distance(edges, params, out, distance_);
+  }
   void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
               std::vector<SearchResult>& out) override {
     simd::search(target, requests, params, out, search_);

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "ref/search.hpp"
@@ -29,6 +30,13 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
   const int W = target.mask.cols, H = target.mask.rows;
   const int threads = omp_get_max_threads();
   if (static_cast<int>(ws.positions.size()) != threads) ws.positions.assign(threads, {});
+  // A request has at most one candidate a step: room for the longest, whichever
+  // thread takes it, so that the same requests never allocate twice.
+  std::size_t longest = 0;
+  for (const SearchRequest& r : requests)
+    if (r.t_max >= r.t_min) longest = std::max(longest, static_cast<std::size_t>(std::floor(r.t_max - r.t_min)) + 1);
+  longest = std::min(longest, static_cast<std::size_t>(W) + H);  // what a line can visit of the image
+  for (auto& p : ws.positions) p.value.reserve(longest);
   out.resize(requests.size());
   alignas(64) float steps[kLanes];
   for (int k = 0; k < kLanes; ++k) steps[k] = static_cast<float>(k);

@@ -58,7 +58,7 @@ TEST(Allocations, SimdStagesAllocateNothingOnceWarm) {
     const long before_edges = allocations.load();
     simd->edges(left[i % 3], plan, m);
     const long before_distance = allocations.load();
-    simd->distance(m, field);
+    simd->distance(m, DistanceParams{}, field);
     requests.assign(m.edges.size(), SearchRequest{});  // outside the counted calls
     for (std::size_t k = 0; k < m.edges.size(); ++k) {
       SearchRequest& q = requests[k];

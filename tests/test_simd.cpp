@@ -116,17 +116,20 @@ TEST(Simd, DistanceEqualsTheReference) {
     for (const EdgeParams& p : {EdgeParams{}, with_thresholds(60, 30)}) {  // dense and sparse maps
       EdgeMap e;
       ref->edges(img, edge_plan(p), e);
-      DistanceField a, b;
-      ref->distance(e, a);
-      simd->distance(e, b);
-      EXPECT_EQ(cv::countNonZero(a.squared != b.squared), 0) << size_of(img);
-      EXPECT_EQ(cv::countNonZero(a.nearest != b.nearest), 0) << size_of(img);
+      for (const int radius : {0, 1, 3, 10, 25, 4000}) {  // 4000: the whole image, an unbounded transform
+        if (radius > 25 && img.total() > 100000) continue;  // the reference's window is O(width) a pixel there
+        DistanceField a, b;
+        ref->distance(e, {radius}, a);
+        simd->distance(e, {radius}, b);
+        EXPECT_EQ(cv::countNonZero(a.squared != b.squared), 0) << size_of(img) << " radius " << radius;
+        EXPECT_EQ(cv::countNonZero(a.nearest != b.nearest), 0) << size_of(img) << " radius " << radius;
+      }
     }
   // No edge at all: every distance "none".
   EdgeMap empty;
   ref->edges(cv::Mat1b(9, 13, uchar(40)), edge_plan({}), empty);
   DistanceField d;
-  simd->distance(empty, d);
+  simd->distance(empty, {}, d);
   EXPECT_EQ(cv::countNonZero(d.nearest != -1), 0);
 }
 

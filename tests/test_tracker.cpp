@@ -49,7 +49,7 @@ Synthetic make_scene(const Eigen::Isometry3d& T, int count, std::uint32_t seed) 
     e.sx = static_cast<float>(u), e.sy = static_cast<float>(v);  // where the edge really is
     s.next.edges.push_back(e);
   }
-  make_backend("ref")->distance(s.next, s.field);
+  make_backend("ref")->distance(s.next, DistanceParams{}, s.field);
   return s;
 }
 
@@ -160,7 +160,7 @@ TEST(Tracker, TrueDepthsOnRenderedFramesGiveTheForwardMotion) {
     DistanceField field;
     backend->edges(f0->left, plan, e0);
     backend->edges(f1->left, plan, e1);
-    backend->distance(e1, field);
+    backend->distance(e1, DistanceParams{}, field);  // the default reach, the tracker's default search radius
     const cv::Mat1f gt = pfm::read(seq.dir() / "gt" / "disparity" / (std::to_string(f0->t) + ".pfm"));
     std::vector<TrackedEdge> edges;
     // Edges near a depth step have no single true depth: the DoG puts a thin
