@@ -161,11 +161,10 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
   out.mask.create(H, W);
   std::fill(out.mask.data, out.mask.data + static_cast<std::size_t>(W) * H, std::uint8_t{0});  // (setTo allocates)
   ws.stack.clear();
-  for (int i = 0; i < W * H; ++i)
-    if (ws.level[i] == 2) {
-      out.mask.data[i] = 255;
-      ws.stack.push_back(i);
-    }
+  for_each_byte_equal(ws.level.data(), W * H, 2, [&](int i) {
+    out.mask.data[i] = 255;
+    ws.stack.push_back(i);
+  });
   out.strong = static_cast<int>(ws.stack.size());
   while (!ws.stack.empty()) {
     const int i = ws.stack.back();
@@ -190,9 +189,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
     for (int y = H * b / bands; y < H * (b + 1) / bands; ++y) {
       const std::int32_t *dc = padded_row(ws.dog, y), *du = padded_row(ws.dog, y - 1), *dd = padded_row(ws.dog, y + 1);
       const std::int32_t *bc = padded_row(ws.blur0, y), *bu = padded_row(ws.blur0, y - 1), *bd = padded_row(ws.blur0, y + 1);
-      const std::uint8_t* mask = out.mask.ptr<std::uint8_t>(y);
-      for (int x = 0; x < W; ++x) {
-        if (!mask[x]) continue;
+      for_each_byte_equal(out.mask.ptr<std::uint8_t>(y), W, 255, [&](int x) {
         EdgePixel e;
         e.x = x, e.y = y;
         subpixel_crossing(x, y, dc[x], dc[x - 1], dc[x + 1], du[x], dd[x], e.sx, e.sy);
@@ -200,7 +197,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
         e.gy = static_cast<float>(bd[x] - bu[x]) / scale;
         e.magnitude = std::sqrt(e.gx * e.gx + e.gy * e.gy);
         list.push_back(e);
-      }
+      });
     }
   }
   std::size_t total = 0;
