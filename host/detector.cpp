@@ -39,7 +39,9 @@ void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& ed
   const double bf = geometry_.disparity_scale();
   const double max_disparity = config_.max_disparity_at_640 * geometry_.width / 640.0;
   requests_.resize(edges.size());
-  for (std::size_t i = 0; i < edges.size(); ++i) {
+  const int n = static_cast<int>(edges.size());
+#pragma omp parallel for schedule(static)  // each edge its own: results independent of the cores
+  for (int i = 0; i < n; ++i) {
     SearchRequest& q = requests_[i];
     q.origin_x = edges[i].sx;
     q.origin_y = edges[i].sy;
@@ -58,7 +60,8 @@ void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& ed
   }
   backend_->search(right, requests_, config_.search, results_);
   const double quantisation = config_.stereo_sigma_px * config_.stereo_sigma_px;
-  for (std::size_t i = 0; i < edges.size(); ++i) {
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
     const SearchResult& s = results_[i];
     if (s.count == 0) continue;
     // Ambiguous matches (several candidates) give a large variance: little weight.
@@ -77,11 +80,17 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
   const RectifiedGeometry& g = geometry_;
   const auto project = [&](const Eigen::Vector3d& X) { return Eigen::Vector2d(g.fx * X.x() / X.z() + g.cx, g.fy * X.y() / X.z() + g.cy); };
   std::vector<Segment>& segments = segments_;
-  std::vector<std::size_t>& which = searched_;
   segments.resize(edges.size());
-  which.clear();
-  requests_.clear();
-  for (std::size_t i = 0; i < edges.size(); ++i) {
+  // One request per edge, in edge order (an empty one, t_max < t_min, where
+  // there is nothing to search): each edge is its own, so the loops below
+  // run over the cores with results that do not depend on their number.
+  requests_.resize(edges.size());
+  const int n = static_cast<int>(edges.size());
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    SearchRequest& q = requests_[i];
+    q = SearchRequest{};
+    q.t_max = -1;
     const Eigen::Vector3d m((edges[i].sx - g.cx) / g.fx, (edges[i].sy - g.cy) / g.fy, 1.0);
     Segment s{T.linear() * m, T.translation(), config_.min_rho, config_.max_rho, {}, {}};
     if (state[i].rho > 0) {
@@ -96,21 +105,18 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
     if (length < config_.min_parallax_px) continue;  // no parallax: nothing to learn
     s.p0 = p0;
     s.dir = (p1 - p0) / length;
-    SearchRequest q;
     q.origin_x = static_cast<float>(p0.x()), q.origin_y = static_cast<float>(p0.y());
     q.dir_x = static_cast<float>(s.dir.x()), q.dir_y = static_cast<float>(s.dir.y());
     q.t_min = 0, q.t_max = static_cast<float>(length);
     q.gx = edges[i].gx, q.gy = edges[i].gy;
-    requests_.push_back(q);
     segments[i] = s;
-    which.push_back(i);
   }
   backend_->search(earlier, requests_, config_.search, results_);
   const double quantisation = config_.temporal_sigma_px * config_.temporal_sigma_px;
-  for (std::size_t k = 0; k < which.size(); ++k) {
-    const SearchResult& r = results_[k];
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    const SearchResult& r = results_[i];
     if (r.count == 0) continue;
-    const std::size_t i = which[k];
     const Segment& s = segments[i];
     // Position along the segment -> inverse depth. With X = a + rho b,
     // t(rho) = (P + rho Q) / (a_z + rho b_z): a ratio of linear terms, solved in closed form.

@@ -146,7 +146,7 @@ class Detector {
     Eigen::Vector2d p0, dir;
   };
   std::vector<Segment> segments_;
-  std::vector<std::size_t> searched_, labelled_;  // which edges a request / a label input belongs to
+  std::vector<std::size_t> labelled_;          // which edge a label input belongs to
   std::vector<LabelEdge> label_in_;
   std::vector<bool> obstacle_;
 };
