@@ -2,7 +2,7 @@
 // The data-parallel stages' parameters and data, defined once and shared by
 // the three backends (ref/ scalar, simd/ xsimd, kernels/ OpenCL C):
 //   1 edges:    Gaussian scale space, DoG zero crossings, hysteresis linking
-//   2 distance: exact Euclidean distance transform with the nearest edge
+//   2 distance: Euclidean distance transform with the nearest edge, up to a reach
 //   3 search:   edges along segments of the other view (epipolar or stereo)
 //
 // Arithmetic is fixed-point wherever a decision is taken (blur, DoG, gradient,

@@ -93,8 +93,8 @@ TEST(Allocations, DetectorAllocatesAlmostNothingPerFrameOnceWarm) {
     if (i >= 6) warm += allocations.load() - before, edges += r.edges.size();
   }
   // What is left: the labelling's component filter (OpenCV's connected
-  // components) and the few small vectors of a frame; none scales with the
-  // edges. Each frame here has thousands of edges.
+  // components) and OpenMP's; none scales with the edges. Each frame here
+  // has thousands of edges.
   std::cout << "allocations per warm frame: " << warm / 6.0 << " (" << edges / 6 << " edges a frame)\n";
-  EXPECT_LT(warm / 6.0, 10.0);  // 4 here: a regression guard, not a target
+  EXPECT_LT(warm / 6.0, 10.0);  // 4-5 here: a regression guard, not a target
 }
