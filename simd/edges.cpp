@@ -88,6 +88,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
     ws.level.assign(n, 0);
     ws.padded.assign(threads, {});
     ws.band_edges.assign(threads, {});
+    ws.stack.assign(threads, {});
   }
   for (auto& p : ws.padded) p.value.resize(static_cast<std::size_t>(W) + 2 * rmax);
   if (W == 0 || H == 0) {
@@ -156,31 +157,76 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
   }
 
   // 4. Hysteresis: grow from the strong pixels through 8-connected candidates.
-  // The set reached does not depend on the order, so a depth-first stack
-  // gives the reference's breadth-first result.
+  // The set reached does not depend on the order, so each row band floods
+  // its own rows depth-first, then takes as seeds the candidates that touch
+  // a reached pixel across its borders, until no band finds one: the
+  // reference's breadth-first result.
   out.mask.create(H, W);
   std::fill(out.mask.data, out.mask.data + static_cast<std::size_t>(W) * H, std::uint8_t{0});  // (setTo allocates)
-  ws.stack.clear();
-  for_each_byte_equal(ws.level.data(), W * H, 2, [&](int i) {
-    out.mask.data[i] = 255;
-    ws.stack.push_back(i);
-  });
-  out.strong = static_cast<int>(ws.stack.size());
-  while (!ws.stack.empty()) {
-    const int i = ws.stack.back();
-    ws.stack.pop_back();
-    const int px = i % W, py = i / W;
-    for (int y = std::max(py - 1, 0); y <= std::min(py + 1, H - 1); ++y)
-      for (int x = std::max(px - 1, 0); x <= std::min(px + 1, W - 1); ++x) {
-        const int j = y * W + x;
-        if (out.mask.data[j] || ws.level[j] == 0) continue;
-        out.mask.data[j] = 255;
-        ws.stack.push_back(j);
-      }
+  const int bands = threads;
+  std::uint8_t* mask = out.mask.data;
+  const std::uint8_t* level = ws.level.data();
+  const auto at = [W](int x, int y) { return static_cast<std::size_t>(y) * W + x; };
+  const auto flood = [&](std::vector<cv::Point>& stack, int y0, int y1) {
+    while (!stack.empty()) {
+      const cv::Point p = stack.back();
+      stack.pop_back();
+      for (int y = std::max(p.y - 1, y0); y <= std::min(p.y + 1, y1 - 1); ++y)
+        for (int x = std::max(p.x - 1, 0); x <= std::min(p.x + 1, W - 1); ++x) {
+          if (mask[at(x, y)] || level[at(x, y)] == 0) continue;
+          mask[at(x, y)] = 255;
+          stack.emplace_back(x, y);
+        }
+    }
+  };
+  // A candidate of row y, not yet reached, next to a reached pixel of row `other`.
+  const auto seeds_across = [&](std::vector<cv::Point>& stack, int y, int other) {
+    for (int x = 0; x < W; ++x) {
+      if (level[at(x, y)] == 0 || mask[at(x, y)]) continue;
+      for (int u = std::max(x - 1, 0); u <= std::min(x + 1, W - 1); ++u)
+        if (mask[at(u, other)]) {
+          stack.emplace_back(x, y);
+          break;
+        }
+    }
+  };
+  int strong = 0;
+#pragma omp parallel for schedule(static, 1) reduction(+ : strong)
+  for (int b = 0; b < bands; ++b) {
+    std::vector<cv::Point>& stack = ws.stack[b].value;
+    stack.clear();
+    const int y0 = H * b / bands, y1 = H * (b + 1) / bands;
+    for (int y = y0; y < y1; ++y)
+      for_each_byte_equal(level + at(0, y), W, 2, [&](int x) {
+        mask[at(x, y)] = 255;
+        stack.emplace_back(x, y);
+      });
+    strong += static_cast<int>(stack.size());
+    flood(stack, y0, y1);
+  }
+  out.strong = strong;
+  for (bool more = bands > 1; more;) {
+    more = false;
+#pragma omp parallel for schedule(static, 1) reduction(|| : more)
+    for (int b = 0; b < bands; ++b) {  // only reads across the borders: no band writes yet
+      std::vector<cv::Point>& stack = ws.stack[b].value;
+      const int y0 = H * b / bands, y1 = H * (b + 1) / bands;
+      if (y1 <= y0) continue;
+      if (y0 > 0) seeds_across(stack, y0, y0 - 1);
+      if (y1 < H) seeds_across(stack, y1 - 1, y1);
+      more = more || !stack.empty();
+    }
+    if (!more) break;
+#pragma omp parallel for schedule(static, 1)
+    for (int b = 0; b < bands; ++b) {
+      std::vector<cv::Point>& stack = ws.stack[b].value;
+      const int y0 = H * b / bands, y1 = H * (b + 1) / bands;
+      for (const cv::Point& p : stack) mask[at(p.x, p.y)] = 255;
+      flood(stack, y0, y1);
+    }
   }
 
   // 5. The edge list in raster order: each band lists its own, then they are joined.
-  const int bands = threads;
   const float scale = static_cast<float>(EdgePlan::kGradientScale);
 #pragma omp parallel for schedule(static, 1)
   for (int b = 0; b < bands; ++b) {

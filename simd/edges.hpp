@@ -1,6 +1,6 @@
 #pragma once
 // SIMD stage 1, edges: the same integer steps as ref/edges.cpp, on xsimd
-// batches of int32 lanes and over all cores (OpenMP rows). Its output equals
+// batches of int32 lanes and over all cores (OpenMP rows and row bands). Its output equals
 // the reference's bit for bit (tests/test_simd.cpp).
 #include <vector>
 
@@ -15,7 +15,7 @@ struct EdgeWorkspace {
   std::vector<std::int32_t> rows0, rows1;  // the row passes of the two blurs
   std::vector<std::int32_t> blur0, dog;    // the finer blur and the DoG, padded rows
   std::vector<std::uint8_t> level;         // 0 nothing, 1 weak candidate, 2 strong
-  std::vector<std::int32_t> stack;         // hysteresis: pixels still to grow from
+  PerThreadVector<std::vector<cv::Point>> stack;  // hysteresis, per row band: pixels still to grow from
   PerThreadVector<std::vector<std::int32_t>> padded;  // per thread: one grey row with its border
   PerThreadVector<std::vector<EdgePixel>> band_edges;  // per row band (one per thread): its edges, in raster order
 };

@@ -7,6 +7,7 @@
 // fused multiply-adds (-ffp-contract=off), so the outputs are equal bit for
 // bit; a test that needed a tolerance would be hiding a difference in steps.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
@@ -98,6 +99,29 @@ TEST(Simd, EdgesEqualTheReference) {
       }
     }
   EXPECT_GT(total, 100000);
+}
+
+TEST(Simd, StagesGiveTheSameWithAnyNumberOfThreads) {
+  // Row bands per thread: more threads than rows leaves bands empty, and
+  // hysteresis must cross every band border (8 threads on a 2-core machine too).
+  const int cores = omp_get_max_threads();
+  const auto ref = make_backend("ref"), simd = make_backend("simd");
+  const std::vector<cv::Mat1b> images = test_images();
+  for (const int threads : {1, 3, 8}) {
+    omp_set_num_threads(threads);
+    for (const cv::Mat1b& img : images)
+      for (const EdgeParams& p : {EdgeParams{}, with_thresholds(2, 1), with_thresholds(30, 6)}) {
+        EdgeMap a, b;
+        ref->edges(img, edge_plan(p), a);
+        simd->edges(img, edge_plan(p), b);
+        expect_equal_maps(a, b, size_of(img) + " on " + std::to_string(threads) + " threads");
+        DistanceField da, db;
+        ref->distance(a, {}, da);
+        simd->distance(a, {}, db);
+        EXPECT_EQ(cv::countNonZero(da.nearest != db.nearest), 0) << size_of(img) << " on " << threads << " threads";
+      }
+  }
+  omp_set_num_threads(cores);
 }
 
 TEST(Simd, ReusedBuffersGiveTheSameEdgesWhenTheSizeChanges) {
