@@ -56,8 +56,9 @@ inline EdgePixel edge_pixel(int x, int y, float gx, float gy) {
 // which a 4-neighbour has the other sign, linear interpolation between the two
 // samples gives where the line crosses that axis; the point of the line
 // nearest to the pixel centre is the crossing. Exact for a DoG that is linear
-// between samples; real-valued, so backends agree within float rounding, not
-// bit for bit. dog_* are the DoG at the pixel and its 4-neighbours (the
+// between samples; real-valued: ref/ and simd/ compute it with these very
+// expressions and agree bit for bit, an OpenCL device may differ by its
+// float rounding. dog_* are the DoG at the pixel and its 4-neighbours (the
 // pixel's own value where a neighbour is outside the image); zero counts as
 // positive, as in the crossing test.
 inline float axis_crossing(std::int32_t dog, std::int32_t before, std::int32_t after, bool& found) {

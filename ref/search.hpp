@@ -35,7 +35,7 @@ class CandidateCheck {
   }
 
  private:
-  static float cos_max(const SearchParams& p) { return static_cast<float>(std::cos(p.max_angle_deg * M_PI / 180.0)); }
+  static float cos_max(const SearchParams& p) { return static_cast<float>(cos_deg(p.max_angle_deg)); }
   float ratio2_, cos_max2_;
 };
 

@@ -81,7 +81,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
   const int r0 = static_cast<int>(plan.taps0.size()) / 2, r1 = static_cast<int>(plan.taps1.size()) / 2, rmax = std::max(r0, r1);
   const int threads = omp_get_max_threads();
   if (ws.width != W || ws.height != H || static_cast<int>(ws.padded.size()) != threads) {
-    ws.width = W, ws.height = H, ws.stride = S;
+    ws.width = W, ws.height = H;
     const std::size_t n = static_cast<std::size_t>(W) * H;
     ws.rows0.assign(n, 0), ws.rows1.assign(n, 0);
     ws.blur0.assign(static_cast<std::size_t>(S) * H, 0), ws.dog.assign(static_cast<std::size_t>(S) * H, 0);

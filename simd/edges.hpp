@@ -11,9 +11,9 @@ namespace thinobs::simd {
 
 // Buffers kept from frame to frame: after the first frame of a size, no allocation.
 struct EdgeWorkspace {
-  int width = 0, height = 0, stride = 0;  // stride: width + 2, one replicated column each side
+  int width = 0, height = 0;
   std::vector<std::int32_t> rows0, rows1;  // the row passes of the two blurs
-  std::vector<std::int32_t> blur0, dog;    // the finer blur and the DoG, padded rows
+  std::vector<std::int32_t> blur0, dog;    // the finer blur and the DoG, rows of width + 2 (a replicated column each side)
   std::vector<std::uint8_t> level;         // 0 nothing, 1 weak candidate, 2 strong
   PerThreadVector<std::vector<cv::Point>> stack;  // hysteresis, per row band: pixels still to grow from
   PerThreadVector<std::vector<std::int32_t>> padded;  // per thread: one grey row with its border
