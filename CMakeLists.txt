@@ -28,9 +28,14 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(xsimd 8 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)  # simd/: its stages over all cores
+find_package(OpenCL 1.2 REQUIRED)             # kernels/: the ICD loader (PoCL or a GPU's driver at run time)
+
+include(cmake/EmbedKernels.cmake)
+thinobs_embed_kernels(${CMAKE_BINARY_DIR}/generated/kernel_source.cpp)
 
 # The library a robot links: data types, the data contract, rectification,
-# the sonar rule, the data-parallel stages (ref/ and simd/) and the detector.
+# the sonar rule, the data-parallel stages (ref/, simd/ and the OpenCL kernels
+# with their host glue) and the detector.
 add_library(thinobs STATIC
   host/io/csv.cpp
   host/io/pfm.cpp
@@ -56,10 +61,15 @@ add_library(thinobs STATIC
   simd/distance.cpp
   simd/search.cpp
   simd/backend.cpp
+  host/opencl/device.cpp
+  host/opencl/program.cpp
+  host/opencl/backend.cpp
+  ${CMAKE_BINARY_DIR}/generated/kernel_source.cpp
   host/backend.cpp
 )
 target_include_directories(thinobs PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(thinobs PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+target_link_libraries(thinobs PUBLIC Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+  OpenCL::OpenCL)
 # Headers only: Debian's xsimd target names an "xtl" library that does not exist.
 target_include_directories(thinobs SYSTEM PUBLIC ${xsimd_INCLUDE_DIRS})
 thinobs_warnings(thinobs)

@@ -14,6 +14,7 @@ class Backend {
  public:
   virtual ~Backend() = default;
   virtual std::string name() const = 0;
+  virtual std::string device() const { return "cpu"; }  // where it runs (an OpenCL device's name)
 
   virtual void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) = 0;
   virtual void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out) = 0;
@@ -21,11 +22,18 @@ class Backend {
                       std::vector<SearchResult>& out) = 0;
 };
 
-// "simd" (the default on a CPU) or "ref" ("opencl" to come). Throws
-// std::invalid_argument for an unknown name.
-std::unique_ptr<Backend> make_backend(const std::string& name);
+// The names make_backend takes.
+constexpr const char* kBackendNames[] = {"simd", "ref", "opencl"};
 
-// The factories make_backend chooses from (ref/backend.cpp, simd/backend.cpp).
+// "simd" (the default on a CPU), "ref" or "opencl" on the device that
+// opencl_device names (host/opencl/device.hpp). When there is no OpenCL device
+// or the kernels do not build, "opencl" says so on stderr and gives "simd":
+// a robot keeps its obstacle detection. Throws std::invalid_argument for an
+// unknown name.
+std::unique_ptr<Backend> make_backend(const std::string& name, const std::string& opencl_device = "");
+
+// The factories make_backend chooses from (ref/backend.cpp, simd/backend.cpp,
+// host/opencl/backend.hpp).
 std::unique_ptr<Backend> make_ref_backend();
 std::unique_ptr<Backend> make_simd_backend();
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <iterator>
 #include <sstream>
 #include <variant>
 
@@ -98,14 +99,17 @@ bool load_config(const std::filesystem::path& file, DetectorConfig& config) {
   bool volume = false;
   for (const auto& section : root) {
     const std::string name = section.first.as<std::string>();
-    if (name == "mode" || name == "backend") {
+    if (name == "mode" || name == "backend" || name == "device") {
       const std::string v = section.second.as<std::string>();
       if (name == "mode") {
         if (v != "stereo" && v != "mono") throw InputError::at(file, line_of(section.second), "mode: stereo or mono");
         config.mode = v == "mono" ? Mode::mono : Mode::stereo;
-      } else {
-        if (v != "simd" && v != "ref") throw InputError::at(file, line_of(section.second), "backend: simd or ref");
+      } else if (name == "backend") {
+        if (std::find(std::begin(kBackendNames), std::end(kBackendNames), v) == std::end(kBackendNames))
+          throw InputError::at(file, line_of(section.second), "backend: simd, ref or opencl");
         config.backend = v;
+      } else {
+        config.opencl_device = v;
       }
       continue;
     }
@@ -136,7 +140,9 @@ std::string config_yaml(const DetectorConfig& config) {
   std::ostringstream out;
   out << "# thinobs detector configuration: every parameter with its value.\n"
          "# Pass a file with any subset of it to `thinobs run --config FILE`.\n"
-         "mode: " << (c.mode == Mode::mono ? "mono" : "stereo") << "\nbackend: " << c.backend << "\n";
+         "mode: " << (c.mode == Mode::mono ? "mono" : "stereo") << "\nbackend: " << c.backend
+      << "             # simd, ref or opencl\ndevice: \"" << c.opencl_device
+      << "\"               # opencl: P:D or part of a name (`thinobs devices`); empty: $THINOBS_OPENCL_DEVICE, else the first GPU\n";
   std::string section;
   for (const Entry& e : entries(c)) {
     if (section != e.section) {

@@ -24,7 +24,7 @@ double aperture_factor(float gx, float gy, double dir_x, double dir_y, double mi
 
 Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geometry,
                    const std::optional<SonarRing>& sonar_ring)
-    : config_(config), geometry_(geometry), backend_(make_backend(config.backend)),
+    : config_(config), geometry_(geometry), backend_(make_backend(config.backend, config.opencl_device)),
       threshold_(config.edges, [&] {
         ThresholdControl c = config.threshold;
         c.target_edges = static_cast<int>(std::lround(c.target_edges * (double(geometry.width) * geometry.height / (640.0 * 480.0))));

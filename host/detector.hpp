@@ -27,7 +27,8 @@ enum class Mode { stereo, mono };
 struct DetectorConfig {
   DetectorConfig() { threshold.target_edges = 12000; }  // REBVO's 12,000-16,000 at 640x480
   Mode mode = Mode::stereo;
-  std::string backend = "simd";  // simd (the CPU default) or ref (the reference, for reading)
+  std::string backend = "simd";  // simd (the CPU default), ref (the reference, for reading) or opencl
+  std::string opencl_device;     // the OpenCL device (host/opencl/device.hpp); empty: the default one
   EdgeParams edges;
   ThresholdControl threshold;           // its target_edges is per 640x480 and scaled with the image area
   SearchParams search;
@@ -108,6 +109,9 @@ class Detector {
   // hot path once the first frames are done (docs/PERFORMANCE.md).
   void process(const StereoInput& frame, FrameResult& out);
   const DetectorConfig& config() const { return config_; }
+  // The backend it runs on: the one asked for, or simd when OpenCL was asked
+  // for and is not available (make_backend).
+  const Backend& backend() const { return *backend_; }
 
  private:
   void stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state);

@@ -6,12 +6,14 @@
 //   3 search:   edges along segments of the other view (epipolar or stereo)
 //
 // Arithmetic is fixed-point wherever a decision is taken (blur, DoG, gradient,
-// thresholds, distances), so that every backend takes the same decisions
-// bit for bit; only the real-valued search statistics carry a tolerance.
+// thresholds, distances), and the real-valued formulas are written once
+// (host/stage_formulas.h), so that every backend gets the same bits.
 #include <cmath>
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
+
+#include "host/stage_formulas.h"
 
 namespace thinobs {
 
@@ -52,39 +54,14 @@ inline EdgePixel edge_pixel(int x, int y, float gx, float gy) {
   return {x, y, static_cast<float>(x), static_cast<float>(y), gx, gy, std::sqrt(gx * gx + gy * gy)};
 }
 
-// Where the DoG's zero line passes near a crossing pixel: along each axis on
-// which a 4-neighbour has the other sign, linear interpolation between the two
-// samples gives where the line crosses that axis; the point of the line
-// nearest to the pixel centre is the crossing. Exact for a DoG that is linear
-// between samples; real-valued: ref/ and simd/ compute it with these very
-// expressions and agree bit for bit, an OpenCL device may differ by its
-// float rounding. dog_* are the DoG at the pixel and its 4-neighbours (the
-// pixel's own value where a neighbour is outside the image); zero counts as
-// positive, as in the crossing test.
-inline float axis_crossing(std::int32_t dog, std::int32_t before, std::int32_t after, bool& found) {
-  const bool positive = dog >= 0;
-  float best = 0.0f;
-  found = false;
-  if ((after >= 0) != positive) {
-    best = static_cast<float>(dog) / static_cast<float>(dog - after);
-    found = true;
-  }
-  if ((before >= 0) != positive) {
-    const float t = -static_cast<float>(dog) / static_cast<float>(dog - before);
-    if (!found || std::abs(t) < std::abs(best)) best = t;
-    found = true;
-  }
-  return best;
-}
+// Where the DoG's zero line passes near a crossing pixel (the formula of
+// host/stage_formulas.h, which every backend evaluates to the same bits):
+// dog_* are the DoG at the pixel and its 4-neighbours (the pixel's own value
+// where a neighbour is outside the image).
 inline void subpixel_crossing(int x, int y, std::int32_t dog, std::int32_t left, std::int32_t right, std::int32_t up,
                               std::int32_t down, float& sx, float& sy) {
-  bool on_x = false, on_y = false;
-  const float ox = axis_crossing(dog, left, right, on_x), oy = axis_crossing(dog, up, down, on_y);
-  float dx = on_x ? ox : 0.0f, dy = on_y ? oy : 0.0f;
-  if (on_x && on_y) {  // the line through (ox, 0) and (0, oy): its foot from the centre
-    const float d2 = ox * ox + oy * oy;
-    if (d2 > 0.0f) dx = ox * oy * oy / d2, dy = ox * ox * oy / d2;
-  }
+  float dx = 0, dy = 0;
+  formulas::subpixel_offset(dog, left, right, up, down, &dx, &dy);
   sx = static_cast<float>(x) + dx, sy = static_cast<float>(y) + dy;
 }
 
@@ -142,19 +119,10 @@ struct SearchRequest {
 // gradient). At a shallow angle that crossing moves by the edge's position
 // error over cos(angle), and the searches weight it so (the aperture factor);
 // it still holds the depth of an edge near a search line's direction (a cable
-// at camera height). Only within kParallelCos of parallel, where a tenth of a
-// pixel across would move it a pixel along, the crossing's projection onto the
-// line stands in.
-constexpr float kParallelCos = 0.1f;  // about 84 degrees between the line and the edge's normal
+// at camera height). Only within THINOBS_PARALLEL_COS of parallel does the
+// crossing's projection onto the line stand in (host/stage_formulas.h).
 inline float position_on_segment(const SearchRequest& r, const EdgePixel& c) {
-  const float ox = c.sx - r.origin_x, oy = c.sy - r.origin_y;
-  const float m = std::sqrt(c.gx * c.gx + c.gy * c.gy);
-  const float along = ox * r.dir_x + oy * r.dir_y;
-  if (!(m > 0.0f)) return along;
-  const float nx = c.gx / m, ny = c.gy / m;
-  const float cos = r.dir_x * nx + r.dir_y * ny;
-  if (std::abs(cos) < kParallelCos) return along;
-  return (ox * nx + oy * ny) / cos;
+  return formulas::position_on_line(r.origin_x, r.origin_y, r.dir_x, r.dir_y, c.sx, c.sy, c.gx, c.gy);
 }
 
 struct SearchResult {

@@ -24,12 +24,12 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
   const CandidateCheck matches(params);
   out.assign(requests.size(), SearchResult{});
   for (std::size_t i = 0; i < requests.size(); ++i) {
-    std::vector<float> ts;
+    CandidateSummary summary;
     for (const SegmentPixel& p : segment_pixels(requests[i], target.mask.cols, target.mask.rows)) {
       const int e = target.index(p.y, p.x);
-      if (e >= 0 && matches(requests[i], target.edges[e])) ts.push_back(position_on_segment(requests[i], target.edges[e]));
+      if (e >= 0 && matches(requests[i], target.edges[e])) summary.add(position_on_segment(requests[i], target.edges[e]));
     }
-    out[i] = summarise_candidates(ts);
+    out[i] = summary.result();
   }
 }
 

@@ -27,31 +27,32 @@ class CandidateCheck {
       : ratio2_(static_cast<float>(p.max_magnitude_ratio * p.max_magnitude_ratio)),
         cos_max2_(cos_max(p) * cos_max(p)) {}
   bool operator()(const SearchRequest& r, const EdgePixel& c) const {
-    const float q2 = r.gx * r.gx + r.gy * r.gy, c2 = c.gx * c.gx + c.gy * c.gy;
-    if (!(q2 > 0.0f) || !(c2 > 0.0f)) return false;
-    if (c2 > ratio2_ * q2 || q2 > ratio2_ * c2) return false;
-    const float dot = r.gx * c.gx + r.gy * c.gy;
-    return dot > 0.0f && dot * dot >= cos_max2_ * q2 * c2;
+    return formulas::gradients_match(r.gx, r.gy, c.gx, c.gy, ratio2_, cos_max2_);
   }
+  float ratio2() const { return ratio2_; }
+  float cos_max2() const { return cos_max2_; }
 
  private:
   static float cos_max(const SearchParams& p) { return static_cast<float>(cos_deg(p.max_angle_deg)); }
   float ratio2_, cos_max2_;
 };
 
-// Count, mean and variance of one request's candidate positions (in the order found).
-inline SearchResult summarise_candidates(const std::vector<float>& ts) {
-  SearchResult r;
-  r.count = static_cast<int>(ts.size());
-  if (ts.empty()) return r;
-  double mean = 0, var = 0;
-  for (float t : ts) mean += t;
-  mean /= ts.size();
-  for (float t : ts) var += (t - mean) * (t - mean);
-  r.mean_t = static_cast<float>(mean);
-  r.variance = static_cast<float>(var / ts.size());
-  return r;
-}
+// Count, mean and variance of one request's candidate positions, taken one
+// at a time in the order found (formulas::summary_add: Welford's update in
+// float, so that an OpenCL work-item without doubles computes the same bits).
+class CandidateSummary {
+ public:
+  void add(float t) { formulas::summary_add(&n_, &mean_, &m2_, t); }
+  SearchResult result() const {
+    SearchResult r;
+    r.count = static_cast<int>(n_);
+    if (r.count > 0) r.mean_t = mean_, r.variance = m2_ / n_;
+    return r;
+  }
+
+ private:
+  float n_ = 0, mean_ = 0, m2_ = 0;
+};
 
 void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
             std::vector<SearchResult>& out);

@@ -26,17 +26,8 @@ void pixel_at(const SearchRequest& r, FloatLanes t, Lanes& x, Lanes& y) {
 }  // namespace
 
 void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
-            std::vector<SearchResult>& out, SearchWorkspace& ws) {
+            std::vector<SearchResult>& out) {
   const int W = target.mask.cols, H = target.mask.rows;
-  const int threads = omp_get_max_threads();
-  if (static_cast<int>(ws.positions.size()) != threads) ws.positions.assign(threads, {});
-  // A request has at most one candidate a step: room for the longest, whichever
-  // thread takes it, so that the same requests never allocate twice.
-  std::size_t longest = 0;
-  for (const SearchRequest& r : requests)
-    if (r.t_max >= r.t_min) longest = std::max(longest, static_cast<std::size_t>(std::floor(r.t_max - r.t_min)) + 1);
-  longest = std::min(longest, static_cast<std::size_t>(W) + H);  // what a line can visit of the image
-  for (auto& p : ws.positions) p.value.reserve(longest);
   out.resize(requests.size());
   alignas(64) float steps[kLanes];
   for (int k = 0; k < kLanes; ++k) steps[k] = static_cast<float>(k);
@@ -50,8 +41,7 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::size_t i = 0; i < requests.size(); ++i) {
     const SearchRequest& r = requests[i];
-    std::vector<float>& ts = ws.positions[omp_get_thread_num()].value;
-    ts.clear();
+    ref::CandidateSummary summary;
     if (r.t_max >= r.t_min) {
       const int steps_total = static_cast<int>(std::floor(r.t_max - r.t_min)) + 1;
       alignas(64) std::int32_t found[kLanes];
@@ -73,11 +63,11 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
         edge.store_aligned(found);
         for (; bits; bits &= bits - 1) {
           const EdgePixel& c = target.edges[found[__builtin_ctz(bits)]];
-          if (matches(r, c)) ts.push_back(position_on_segment(r, c));
+          if (matches(r, c)) summary.add(position_on_segment(r, c));
         }
       }
     }
-    out[i] = ref::summarise_candidates(ts);
+    out[i] = summary.result();
   }
 }
 

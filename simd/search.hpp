@@ -7,15 +7,10 @@
 #include <vector>
 
 #include "host/stages.hpp"
-#include "simd/per_thread.hpp"
 
 namespace thinobs::simd {
 
-struct SearchWorkspace {
-  PerThreadVector<std::vector<float>> positions;  // per thread: one request's candidate positions
-};
-
 void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
-            std::vector<SearchResult>& out, SearchWorkspace& ws);
+            std::vector<SearchResult>& out);
 
 }  // namespace thinobs::simd

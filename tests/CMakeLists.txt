@@ -22,6 +22,8 @@ add_executable(thinobs_tests
   test_config.cpp
   test_detector.cpp
   test_simd.cpp
+  test_backend_equivalence.cpp
+  test_opencl.cpp
   test_allocations.cpp
 )
 target_link_libraries(thinobs_tests PRIVATE thinobs_tools GTest::gtest_main)

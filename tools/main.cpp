@@ -5,6 +5,7 @@
 
 #include "host/config.hpp"
 #include "host/error.hpp"
+#include "host/opencl/device.hpp"
 #include "host/io/sensor_yaml.hpp"
 #include "host/io/sequence.hpp"
 #include "tools/baseline/sgbm.hpp"
@@ -141,14 +142,20 @@ int main(int argc, char** argv) {
 
   // run
   auto* run_cmd = app.add_subcommand("run", "run the thin-obstacle detector on a sequence");
-  std::string run_seq, run_out, run_mode, run_backend, run_config;
+  std::string run_seq, run_out, run_mode, run_backend, run_device, run_config;
   bool run_overlay = false;
   run_cmd->add_option("SEQ", run_seq, "sequence folder")->required();
   run_cmd->add_option("-o,--out", run_out, "results folder")->required();
   run_cmd->add_option("--mode", run_mode, "stereo or mono")->check(CLI::IsMember({"stereo", "mono"}));
-  run_cmd->add_option("--backend", run_backend, "data-parallel backend: simd (default) or ref")->check(CLI::IsMember({"simd", "ref"}));
+  run_cmd->add_option("--backend", run_backend, "data-parallel backend: simd (default), ref or opencl")
+      ->check(CLI::IsMember(std::vector<std::string>(std::begin(kBackendNames), std::end(kBackendNames))));
+  run_cmd->add_option("--device", run_device,
+                      "OpenCL device for --backend opencl: P:D or a part of its name (see `thinobs devices`); default: $" +
+                          std::string(opencl::kDeviceVariable) + ", else the first GPU, else the first device");
   run_cmd->add_flag("--overlay", run_overlay, "write overlay pictures");
   run_cmd->add_option("--config", run_config, "YAML configuration (see `thinobs config`); the options above override it");
+
+  auto* devices_cmd = app.add_subcommand("devices", "list the OpenCL devices that --device can name");
 
   auto* config_cmd = app.add_subcommand("config", "print the detector's configuration file with every default");
 
@@ -201,10 +208,17 @@ int main(int argc, char** argv) {
       if (!run_config.empty()) o.volume_from_config = load_config(run_config, o.config);  // before any work
       if (!run_mode.empty()) o.config.mode = run_mode == "mono" ? Mode::mono : Mode::stereo;
       if (!run_backend.empty()) o.config.backend = run_backend;
+      if (!run_device.empty()) o.config.opencl_device = run_device;
       o.overlay = run_overlay;
       const Sequence seq = Sequence::open(run_seq);
       const int n = cli::run_detector(seq, run_out, o, cli::progress_line("run"));
       std::cerr << "wrote " << n << " frames to " << run_out << "\n";
+      return 0;
+    }
+    if (*devices_cmd) {
+      const auto devices = opencl::list_devices();
+      if (devices.empty()) std::cout << "no OpenCL device (is an OpenCL driver such as pocl-opencl-icd installed?)\n";
+      for (const auto& d : devices) std::cout << opencl::describe(d) << "\n";
       return 0;
     }
     if (*config_cmd) {

@@ -97,8 +97,8 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
   writer.write_summary({
       {"method", "thinobs"},
       {"mode", opt.config.mode == Mode::stereo ? "stereo" : "mono"},
-      {"backend", opt.config.backend},
-      {"device", "cpu"},
+      {"backend", detector.backend().name()},
+      {"device", detector.backend().device()},
       {"sequence", seq.dir().string()},
       {"frames_written", written},
       {"frames_skipped", skipped},

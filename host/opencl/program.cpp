@@ -1,0 +1,86 @@
+#include "host/opencl/program.hpp"
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+#include "host/stages.hpp"
+
+namespace thinobs::opencl {
+
+namespace {
+
+constexpr std::pair<int, int> kTiles[] = {{32, 8}, {16, 8}, {16, 4}, {8, 4}, {4, 4}, {2, 2}, {1, 1}};
+
+// Does a hysteresis tile (a work-group a tile) fit what the device reports?
+bool tile_fits(const DeviceInfo& d, int w, int h) {
+  const std::size_t bytes = static_cast<std::size_t>(w + 2) * (h + 2) + 64;
+  return static_cast<std::size_t>(w) * h <= d.max_work_group && static_cast<std::size_t>(w) <= d.max_item_sizes[0] &&
+         static_cast<std::size_t>(h) <= d.max_item_sizes[1] && bytes <= d.local_memory;
+}
+
+void choose_launch_shapes(Program& p) {
+  const DeviceInfo& d = p.device;
+  p.local_x = std::min<std::size_t>(32, std::min(d.max_work_group, d.max_item_sizes[0]));
+  p.local_y = std::max<std::size_t>(1, std::min<std::size_t>({4, d.max_work_group / p.local_x, d.max_item_sizes[1]}));
+  p.local_1d = std::min<std::size_t>(64, std::min(d.max_work_group, d.max_item_sizes[0]));
+}
+
+std::string options_for(const Program& p) {
+  std::string o = "-cl-std=CL1.2 -DBLUR_SHIFT=" + std::to_string(2 * EdgePlan::kTapBits - EdgePlan::kBlurBits) +
+                  " -DTILE_W=" + std::to_string(p.tile_w) + " -DTILE_H=" + std::to_string(p.tile_h);
+  // Division and square root as the host rounds them: the same bits as ref/.
+  if (p.device.correctly_rounded) o += " -cl-fp32-correctly-rounded-divide-sqrt";
+  return o;
+}
+
+// The largest tile that both the device and the built kernel take (its
+// registers and local memory can lower the device's limit).
+std::unique_ptr<Program> build(const DeviceInfo& device) {
+  auto p = std::make_unique<Program>();
+  p->device = device;
+  p->context = cl::Context(device.device);
+  choose_launch_shapes(*p);
+  for (const auto& [w, h] : kTiles) {
+    if (!tile_fits(device, w, h)) continue;
+    p->tile_w = w, p->tile_h = h;
+    p->options = options_for(*p);
+    p->program = build_source(p->context, device, kernel_source(), p->options);
+    const cl::Kernel hysteresis(p->program, "hysteresis_pass");
+    if (hysteresis.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(device.device) >= static_cast<std::size_t>(w) * h)
+      return p;
+  }
+  throw std::runtime_error("no hysteresis tile fits the work-groups of " + device.name);
+}
+
+}  // namespace
+
+cl::Program build_source(const cl::Context& context, const DeviceInfo& device, const std::string& source,
+                         const std::string& options) {
+  cl::Program program(context, source);
+  try {
+    program.build({device.device}, options.c_str());
+  } catch (const cl::Error&) {
+    std::string log;
+    try {
+      log = program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device.device);
+    } catch (const cl::Error&) {
+      log = "(no build log)";
+    }
+    throw std::runtime_error("the OpenCL kernels did not build on " + device.name + " with '" + options + "':\n" + log);
+  }
+  return program;
+}
+
+const Program& program_for(const DeviceInfo& device) {
+  static std::mutex mutex;
+  static std::map<cl_device_id, std::unique_ptr<Program>> built;
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::unique_ptr<Program>& p = built[device.device()];
+  if (!p) p = build(device);
+  return *p;
+}
+
+}  // namespace thinobs::opencl

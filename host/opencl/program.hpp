@@ -1,0 +1,34 @@
+#pragma once
+// The kernels of kernels/, built for one device once per process: the build
+// options chosen from the device's properties, the build log in the error
+// when the build fails.
+#include <string>
+
+#include "host/opencl/device.hpp"
+
+namespace thinobs::opencl {
+
+// The OpenCL C of kernels/ with host/stage_formulas.h in front, embedded at
+// build time (the generated kernel_source.cpp).
+const char* kernel_source();
+
+struct Program {
+  DeviceInfo device;
+  cl::Context context;
+  cl::Program program;
+  std::string options;  // the build options it was built with
+  int tile_w = 1, tile_h = 1;            // hysteresis tiles: one work-group each
+  std::size_t local_x = 1, local_y = 1;  // work-group of the per-pixel kernels
+  std::size_t local_1d = 1;              // of the per-row, per-column and per-request kernels
+};
+
+// Builds OpenCL C for a device; throws std::runtime_error with the device's
+// build log when it does not build.
+cl::Program build_source(const cl::Context& context, const DeviceInfo& device, const std::string& source,
+                         const std::string& options);
+
+// Builds on first use for a device and keeps it for the process (thread-safe).
+// Throws std::runtime_error with the device's build log when the build fails.
+const Program& program_for(const DeviceInfo& device);
+
+}  // namespace thinobs::opencl

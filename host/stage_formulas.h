@@ -1,0 +1,101 @@
+/* The real-valued formulas of the data-parallel stages, written once for all
+ * three backends: this file compiles as C++ (host/stages.hpp includes it; ref/
+ * and simd/ call it) and as OpenCL C (the build puts it in front of the
+ * kernels of kernels/). Same expressions, same order, no fused multiply-add
+ * (-ffp-contract=off on the host, FP_CONTRACT OFF on the device) and correctly
+ * rounded division and square root: every backend gets the same bits.
+ * Plain C: scalars in, pointers for what comes out. */
+#ifndef THINOBS_STAGE_FORMULAS_H
+#define THINOBS_STAGE_FORMULAS_H
+
+#ifdef __cplusplus
+#include <cmath>
+#define THINOBS_SQRT std::sqrt
+#define THINOBS_FABS std::fabs
+namespace thinobs::formulas {
+#else
+#pragma OPENCL FP_CONTRACT OFF
+#define THINOBS_SQRT sqrt
+#define THINOBS_FABS fabs
+#endif
+
+/* Where the DoG's zero line crosses one axis near a crossing pixel: linear
+ * interpolation towards the neighbour of the other sign (zero counts as
+ * positive), the nearer one when both are. *found = 0 when neither is. */
+static inline float axis_crossing(int dog, int before, int after, int* found) {
+  const int positive = dog >= 0;
+  float best = 0.0f;
+  *found = 0;
+  if ((after >= 0) != positive) {
+    best = (float)dog / (float)(dog - after);
+    *found = 1;
+  }
+  if ((before >= 0) != positive) {
+    const float t = -(float)dog / (float)(dog - before);
+    if (!*found || THINOBS_FABS(t) < THINOBS_FABS(best)) best = t;
+    *found = 1;
+  }
+  return best;
+}
+
+/* The crossing's offset from the pixel centre: the point of the zero line
+ * nearest to the centre, the line through the axis crossings. */
+static inline void subpixel_offset(int dog, int left, int right, int up, int down, float* dx, float* dy) {
+  int on_x = 0, on_y = 0;
+  const float ox = axis_crossing(dog, left, right, &on_x), oy = axis_crossing(dog, up, down, &on_y);
+  *dx = on_x ? ox : 0.0f;
+  *dy = on_y ? oy : 0.0f;
+  if (on_x && on_y) {
+    const float d2 = ox * ox + oy * oy;
+    if (d2 > 0.0f) {
+      *dx = ox * oy * oy / d2;
+      *dy = ox * ox * oy / d2;
+    }
+  }
+}
+
+/* Within this cosine of parallel (about 84 degrees between a search line and
+ * an edge's normal) a tenth of a pixel across moves the crossing a pixel
+ * along: the crossing's projection onto the line stands in. */
+#define THINOBS_PARALLEL_COS 0.1f
+
+/* Where a candidate edge (its crossing s, its gradient g) lies along the line
+ * origin + t * dir: where the line crosses the edge. */
+static inline float position_on_line(float origin_x, float origin_y, float dir_x, float dir_y, float sx, float sy,
+                                     float gx, float gy) {
+  const float ox = sx - origin_x, oy = sy - origin_y;
+  const float m = THINOBS_SQRT(gx * gx + gy * gy);
+  const float along = ox * dir_x + oy * dir_y;
+  if (!(m > 0.0f)) return along;
+  const float nx = gx / m, ny = gy / m;
+  const float cos = dir_x * nx + dir_y * ny;
+  if (THINOBS_FABS(cos) < THINOBS_PARALLEL_COS) return along;
+  return (ox * nx + oy * ny) / cos;
+}
+
+/* The search's candidate check: gradient magnitudes within a factor whose
+ * square is ratio2 either way, directions within an angle whose squared
+ * cosine is cos_max2 (the dot product's sign kept). */
+static inline int gradients_match(float qgx, float qgy, float cgx, float cgy, float ratio2, float cos_max2) {
+  const float q2 = qgx * qgx + qgy * qgy, c2 = cgx * cgx + cgy * cgy;
+  if (!(q2 > 0.0f) || !(c2 > 0.0f)) return 0;
+  if (c2 > ratio2 * q2 || q2 > ratio2 * c2) return 0;
+  const float dot = qgx * cgx + qgy * cgy;
+  return dot > 0.0f && dot * dot >= cos_max2 * q2 * c2;
+}
+
+/* Count, mean and variance of candidate positions taken one at a time in the
+ * order found (Welford's update, in float: one pass, no list, no double). */
+static inline void summary_add(float* n, float* mean, float* m2, float t) {
+  *n += 1.0f;
+  const float d = t - *mean;
+  *mean += d / *n;
+  *m2 += d * (t - *mean);
+}
+
+#ifdef __cplusplus
+}  // namespace thinobs::formulas
+#endif
+#undef THINOBS_SQRT
+#undef THINOBS_FABS
+#endif

@@ -1,0 +1,44 @@
+// Stage 2, distance (ref/distance.cpp is the meaning): the Euclidean distance
+// transform up to a reach R, with the nearest edge, in integers.
+#define FAR_SQUARED (1 << 29)  // ref::kFarSquared: no edge within R in this column
+
+// Phase 1, one work-item a column: the nearest edge in the column (the upper
+// one on a tie), its row and squared distance, FAR_SQUARED beyond R.
+__kernel void distance_columns(__global const uchar* mask, int W, int H, int R2, __global int* col_sq,
+                               __global int* col_row) {
+  const int x = get_global_id(0);
+  if (x >= W) return;
+  int above = -1;
+  for (int y = 0; y < H; ++y) {
+    if (mask[y * W + x]) above = y;
+    col_row[y * W + x] = above;
+  }
+  int below = -1;
+  for (int y = H - 1; y >= 0; --y) {
+    if (mask[y * W + x]) below = y;
+    int row = col_row[y * W + x];
+    if (below >= 0 && (row < 0 || below - y < y - row)) row = below;
+    col_row[y * W + x] = row;
+    col_sq[y * W + x] = row < 0 || (y - row) * (y - row) > R2 ? FAR_SQUARED : (y - row) * (y - row);
+  }
+}
+
+// Phase 2, one work-item a pixel: the least (x - i)^2 + G(i) over the columns
+// within R (the leftmost on a tie); INT_MAX and -1 beyond R.
+__kernel void distance_rows(__global const int* col_sq, __global const int* col_row, __global const int* index, int W,
+                            int H, int R, __global int* squared, __global int* nearest) {
+  const int x = get_global_id(0), y = get_global_id(1);
+  if (x >= W || y >= H) return;
+  int best = FAR_SQUARED, arg = -1;
+  const int lo = max(0, x - R), hi = min(W - 1, x + R);
+  for (int i = lo; i <= hi; ++i) {
+    const int v = (x - i) * (x - i) + col_sq[y * W + i];
+    if (v < best) {
+      best = v;
+      arg = i;
+    }
+  }
+  const int none = best > R * R;
+  squared[y * W + x] = none ? INT_MAX : best;
+  nearest[y * W + x] = none ? -1 : index[col_row[y * W + arg] * W + arg];
+}

@@ -1,0 +1,165 @@
+// Stage 1, edges (ref/edges.cpp is the meaning): integer Gaussian blurs, DoG
+// zero crossings with the gradient's thresholds, hysteresis by tiles repeated
+// until stable, and the edge list in raster order. One work-item a pixel
+// except where a row is walked in order (counting and listing edges).
+// Build options: BLUR_SHIFT (2 * tap bits - blur bits), TILE_W, TILE_H.
+
+// Rows of one Gaussian, replicated borders: at most 255 * 256.
+__kernel void blur_rows(__global const uchar* grey, int W, int H, __constant int* taps, int radius,
+                        __global int* rows) {
+  const int x = get_global_id(0), y = get_global_id(1);
+  if (x >= W || y >= H) return;
+  __global const uchar* row = grey + y * W;
+  int sum = 0;
+  for (int k = -radius; k <= radius; ++k) sum += taps[k + radius] * (int)row[clamp_index(x + k, W)];
+  rows[y * W + x] = sum;
+}
+
+// Then columns, rounded half up to 1/16 grey level.
+__kernel void blur_columns(__global const int* rows, int W, int H, __constant int* taps, int radius,
+                           __global ushort* blurred) {
+  const int x = get_global_id(0), y = get_global_id(1);
+  if (x >= W || y >= H) return;
+  int sum = 0;
+  for (int k = -radius; k <= radius; ++k) sum += taps[k + radius] * rows[clamp_index(y + k, H) * W + x];
+  blurred[y * W + x] = (ushort)((sum + (1 << (BLUR_SHIFT - 1))) >> BLUR_SHIFT);
+}
+
+static inline int dog_at(__global const ushort* b0, __global const ushort* b1, int i) { return (int)b1[i] - (int)b0[i]; }
+
+// A zero crossing lies between two 4-neighbours of opposite DoG sign (zero
+// counts as positive); the pixel nearer to zero takes it, the left or upper
+// one on a tie. level: 0 nothing, 1 weak, 2 strong; the strong ones start the
+// hysteresis mask.
+__kernel void classify(__global const ushort* b0, __global const ushort* b1, int W, int H, int high_sq, int low_sq,
+                       __global uchar* level, __global uchar* mask) {
+  const int x = get_global_id(0), y = get_global_id(1);
+  if (x >= W || y >= H) return;
+  const int i = y * W + x;
+  const int d = dog_at(b0, b1, i), ad = abs(d);
+  const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
+  int crossing = 0;
+  for (int k = 0; k < 4; ++k) {
+    if (nx[k] < 0 || ny[k] < 0 || nx[k] >= W || ny[k] >= H) continue;
+    const int e = dog_at(b0, b1, ny[k] * W + nx[k]);
+    if ((d >= 0) == (e >= 0)) continue;
+    const int first = k == 1 || k == 3;
+    crossing |= ad < abs(e) || (ad == abs(e) && first);
+  }
+  uchar l = 0;
+  if (crossing) {
+    const int gx = (int)b0[y * W + clamp_index(x + 1, W)] - (int)b0[y * W + clamp_index(x - 1, W)];
+    const int gy = (int)b0[clamp_index(y + 1, H) * W + x] - (int)b0[clamp_index(y - 1, H) * W + x];
+    const int m2 = gx * gx + gy * gy;
+    l = m2 >= high_sq ? 2 : (m2 >= low_sq ? 1 : 0);
+  }
+  level[i] = l;
+  mask[i] = l == 2 ? 255 : 0;
+}
+
+// Hysteresis, one pass: each work-group floods its tile from mask_in (the
+// tile and a one-pixel border as they were when the pass began) through the
+// candidates, repeating inside local memory until the tile is stable, and
+// writes it to mask_out; *changed is set when any pixel was added. Passes
+// repeat until none changes: the result is the set of candidates 8-connected
+// to a strong one, whatever the order of the work-groups.
+__kernel __attribute__((reqd_work_group_size(TILE_W, TILE_H, 1)))
+void hysteresis_pass(__global const uchar* level, __global const uchar* mask_in, int W, int H,
+                     __global uchar* mask_out, __global int* changed) {
+  __local uchar tile[TILE_H + 2][TILE_W + 2];
+  __local int grew;
+  const int lx = get_local_id(0), ly = get_local_id(1);
+  const int x0 = get_group_id(0) * TILE_W - 1, y0 = get_group_id(1) * TILE_H - 1;
+  for (int k = ly * TILE_W + lx; k < (TILE_W + 2) * (TILE_H + 2); k += TILE_W * TILE_H) {
+    const int tx = k % (TILE_W + 2), ty = k / (TILE_W + 2), gx = x0 + tx, gy = y0 + ty;
+    tile[ty][tx] = gx >= 0 && gy >= 0 && gx < W && gy < H ? mask_in[gy * W + gx] : 0;
+  }
+  if (lx == 0 && ly == 0) grew = 0;
+  const int x = x0 + 1 + lx, y = y0 + 1 + ly;
+  const int inside = x < W && y < H;
+  const int candidate = inside && level[y * W + x] != 0;
+  barrier(CLK_LOCAL_MEM_FENCE);
+  const uchar start = tile[ly + 1][lx + 1];
+  uchar mine = start;
+  for (;;) {
+    int grow = 0;
+    if (candidate && !mine)
+      for (int dy = 0; dy <= 2; ++dy)
+        for (int dx = 0; dx <= 2; ++dx) grow |= tile[ly + dy][lx + dx] != 0;
+    barrier(CLK_LOCAL_MEM_FENCE);  // every read of this round before any write
+    if (grow) {
+      tile[ly + 1][lx + 1] = 255;
+      mine = 255;
+      grew = 1;
+    }
+    barrier(CLK_LOCAL_MEM_FENCE);
+    const int again = grew;
+    barrier(CLK_LOCAL_MEM_FENCE);  // every read of the flag before it is cleared
+    if (lx == 0 && ly == 0) grew = 0;
+    if (!again) break;
+  }
+  if (inside) {
+    mask_out[y * W + x] = mine;
+    if (mine != start) *changed = 1;
+  }
+}
+
+// Edges per row (and the strong among them), one work-item a row.
+__kernel void count_row_edges(__global const uchar* mask, __global const uchar* level, int W, int H,
+                              __global int* row_edges, __global int* row_strong) {
+  const int y = get_global_id(0);
+  if (y >= H) return;
+  int n = 0, strong = 0;
+  for (int x = 0; x < W; ++x) {
+    const int on = mask[y * W + x] != 0;
+    n += on;
+    strong += on && level[y * W + x] == 2;
+  }
+  row_edges[y] = n;
+  row_strong[y] = strong;
+}
+
+// Where each row's edges start in the list; totals[0] edges, totals[1] strong ones. One work-item.
+__kernel void row_offsets(__global const int* row_edges, __global const int* row_strong, int H,
+                          __global int* offsets, __global int* totals) {
+  if (get_global_id(0) != 0) return;
+  int n = 0, strong = 0;
+  for (int y = 0; y < H; ++y) {
+    offsets[y] = n;
+    n += row_edges[y];
+    strong += row_strong[y];
+  }
+  totals[0] = n;
+  totals[1] = strong;
+}
+
+// The edge list and the index map, one work-item a row: the subpixel crossing
+// (host/stage_formulas.h) and the finer blur's gradient in grey levels / px.
+__kernel void list_edges(__global const uchar* mask, __global const ushort* b0, __global const ushort* b1, int W,
+                         int H, __global const int* offsets, float gradient_scale, __global int* index,
+                         __global EdgePixel* edges) {
+  const int y = get_global_id(0);
+  if (y >= H) return;
+  int n = offsets[y];
+  const int up = clamp_index(y - 1, H) * W, down = clamp_index(y + 1, H) * W, row = y * W;
+  for (int x = 0; x < W; ++x) {
+    if (!mask[row + x]) {
+      index[row + x] = -1;
+      continue;
+    }
+    const int left = row + clamp_index(x - 1, W), right = row + clamp_index(x + 1, W);
+    EdgePixel e;
+    e.x = x;
+    e.y = y;
+    float dx, dy;
+    subpixel_offset(dog_at(b0, b1, row + x), dog_at(b0, b1, left), dog_at(b0, b1, right), dog_at(b0, b1, up + x),
+                    dog_at(b0, b1, down + x), &dx, &dy);
+    e.sx = (float)x + dx;
+    e.sy = (float)y + dy;
+    e.gx = (float)((int)b0[right] - (int)b0[left]) / gradient_scale;
+    e.gy = (float)((int)b0[down + x] - (int)b0[up + x]) / gradient_scale;
+    e.magnitude = sqrt(e.gx * e.gx + e.gy * e.gy);
+    index[row + x] = n;
+    edges[n++] = e;
+  }
+}

@@ -1,0 +1,143 @@
+#pragma once
+// What the equivalence tests of the simd and OpenCL backends share: the test
+// images, the comparisons with the reference, the random search requests and
+// the whole-detector comparison.
+//
+// Tolerance: none. Every decision is integer (blur, DoG, gradient,
+// thresholds, hysteresis, distances) and every real value (subpixel
+// crossings, gradients in grey levels, candidate positions and their mean and
+// variance) comes from the same expressions (host/stage_formulas.h) in the
+// same order without fused multiply-adds and with correctly rounded division
+// and square root, so the outputs are equal bit for bit; a test that needed a
+// tolerance would be hiding a difference in steps.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "fixtures.hpp"
+#include "host/backend.hpp"
+#include "host/io/csv.hpp"
+#include "host/io/pfm.hpp"
+#include "tools/run.hpp"
+
+namespace thinobs::test {
+
+// Noise smoothed at a few scales: edges of every orientation, curvature and strength.
+inline cv::Mat1b random_image(int w, int h, unsigned seed) {
+  cv::Mat1f sum(h, w, 0.0f);
+  cv::RNG rng(seed);
+  for (const double sigma : {0.0, 1.5, 4.0}) {
+    cv::Mat1f n(h, w);
+    rng.fill(n, cv::RNG::UNIFORM, 0.0, 255.0);
+    if (sigma > 0) cv::GaussianBlur(n, n, cv::Size(), sigma);
+    sum += n / 3.0f;
+  }
+  cv::Mat1b out;
+  cv::normalize(sum, sum, 0, 255, cv::NORM_MINMAX);
+  sum.convertTo(out, CV_8U);
+  return out;
+}
+
+// Odd and even sizes down to one pixel, a generated frame and the Middlebury Aloe view.
+inline std::vector<cv::Mat1b> test_images() {
+  std::vector<cv::Mat1b> images = {random_image(1, 1, 1), random_image(7, 3, 2), random_image(641, 479, 3),
+                                   random_image(17, 33, 4), random_image(320, 240, 5)};
+  const std::filesystem::path frames = generated("pole", 2) / "mav0" / "cam0" / "data";
+  for (const auto& f : std::filesystem::directory_iterator(frames)) {
+    images.push_back(cv::imread(f.path().string(), cv::IMREAD_GRAYSCALE));
+    break;
+  }
+  images.push_back(cv::imread((data_dir() / "middlebury-aloe" / "aloeL.jpg").string(), cv::IMREAD_GRAYSCALE));
+  for (const auto& m : images) EXPECT_FALSE(m.empty());
+  return images;
+}
+
+inline std::string size_of(const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); }
+
+inline void expect_equal_maps(const EdgeMap& a, const EdgeMap& b, const std::string& what) {
+  ASSERT_EQ(a.edges.size(), b.edges.size()) << what;
+  EXPECT_EQ(a.strong, b.strong) << what;
+  EXPECT_EQ(cv::countNonZero(a.mask != b.mask), 0) << what << ": edge maps differ";
+  EXPECT_EQ(cv::countNonZero(a.index != b.index), 0) << what << ": edge indices differ";
+  for (std::size_t i = 0; i < a.edges.size(); ++i) {
+    const EdgePixel &p = a.edges[i], &q = b.edges[i];
+    ASSERT_TRUE(p.x == q.x && p.y == q.y && p.sx == q.sx && p.sy == q.sy && p.gx == q.gx && p.gy == q.gy &&
+                p.magnitude == q.magnitude)
+        << what << ": edge " << i << " at (" << p.x << ", " << p.y << ")";
+  }
+}
+
+inline EdgeParams with_thresholds(double high, double low) {
+  EdgeParams p;
+  p.high_threshold = high, p.low_threshold = low;
+  return p;
+}
+
+// Requests from the target's own edges, moved and turned a little, along rows
+// (stereo) and at every angle (epipolar), some partly off the image; an empty
+// and a reversed segment last.
+inline std::vector<SearchRequest> random_requests(const EdgeMap& target, int n, std::mt19937& rng) {
+  std::uniform_real_distribution<float> u(-1, 1);
+  std::vector<SearchRequest> requests;
+  for (int k = 0; k < n; ++k) {
+    const EdgePixel& e = target.edges[rng() % target.edges.size()];
+    SearchRequest q;
+    const float angle = k % 2 ? 3.14159265f : 3.14159265f * u(rng);
+    q.dir_x = std::cos(angle), q.dir_y = std::sin(angle);
+    q.origin_x = e.sx + 6 * u(rng), q.origin_y = e.sy + 6 * u(rng);
+    q.t_min = k % 5 == 0 ? 0.0f : 20 * u(rng);
+    q.t_max = q.t_min + (k % 7 == 0 ? 70.0f : 12 * (u(rng) + 1));
+    q.gx = e.gx * (1 + 0.4f * u(rng)), q.gy = e.gy * (1 + 0.4f * u(rng));
+    requests.push_back(q);
+  }
+  requests.push_back(SearchRequest{});
+  SearchRequest reversed;
+  reversed.t_min = 5, reversed.t_max = 2;
+  requests.push_back(reversed);
+  return requests;
+}
+
+// The whole detector on `backend` against ref, frame by frame: the same alarms,
+// obstacle-edge counts and disparities (and the run really was on `backend`).
+inline void expect_same_runs(const std::string& backend, const std::filesystem::path& seq_dir, const std::string& name,
+                             Mode mode) {
+  namespace fs = std::filesystem;
+  const Sequence seq = Sequence::open(seq_dir);
+  std::vector<fs::path> outs;
+  for (const std::string& b : {std::string("ref"), backend}) {
+    cli::RunOptions o;
+    o.config.backend = b;
+    o.config.mode = mode;
+    outs.push_back(scratch(backend + "_vs_ref_" + name + "_" + b));
+    ASSERT_EQ(cli::run_detector(seq, outs.back(), o), static_cast<int>(seq.frame_count()));
+    std::ifstream summary(outs.back() / "summary.json");
+    ASSERT_EQ(nlohmann::json::parse(summary).at("backend").get<std::string>(), b) << name;
+  }
+  const auto a = csv::read_result_frames(outs[0] / "frames.csv", stderr_reporter());
+  const auto b = csv::read_result_frames(outs[1] / "frames.csv", stderr_reporter());
+  ASSERT_EQ(a.size(), b.size());
+  int alarms = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].alarm, b[i].alarm) << name << " frame " << i;
+    EXPECT_EQ(a[i].n_obstacle_edges, b[i].n_obstacle_edges) << name << " frame " << i;
+    alarms += a[i].alarm;
+  }
+  int compared = 0;
+  for (const auto& f : fs::directory_iterator(outs[0] / "disparity")) {
+    const cv::Mat1f da = pfm::read(f.path()), db = pfm::read(outs[1] / "disparity" / f.path().filename());
+    ASSERT_EQ(da.size(), db.size());
+    // NaN where no edge: compare the bit patterns' meaning, NaN equal to NaN.
+    const cv::Mat1b differ = (da != db) & ((da == da) | (db == db));
+    EXPECT_EQ(cv::countNonZero(differ), 0) << name << " " << f.path().filename();
+    ++compared;
+  }
+  EXPECT_EQ(compared, static_cast<int>(a.size()));
+  std::cout << name << " on " << backend << ": " << a.size() << " frames, " << alarms << " with an alarm, identical\n";
+}
+
+}  // namespace thinobs::test

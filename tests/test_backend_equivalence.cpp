@@ -1,0 +1,124 @@
+// The simd and OpenCL backends against the reference, stage by stage and end
+// to end (tests/equivalence.hpp says why the tolerance is none).
+#include <random>
+
+#include "equivalence.hpp"
+#include "host/opencl/backend.hpp"
+
+using namespace thinobs;
+using namespace thinobs::test;
+
+namespace {
+
+// The backend itself, never make_backend's fallback: an OpenCL test without
+// OpenCL fails, saying why.
+std::unique_ptr<Backend> backend_named(const std::string& name) {
+  return name == "opencl" ? make_opencl_backend("") : make_backend(name);
+}
+
+class Equivalence : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    ref_ = make_backend("ref");
+    ASSERT_NO_THROW(tested_ = backend_named(GetParam()));
+    std::cout << GetParam() << " on " << tested_->device() << "\n";
+  }
+  std::unique_ptr<Backend> ref_, tested_;
+};
+
+TEST_P(Equivalence, EdgesEqualTheReference) {
+  int total = 0;
+  for (const cv::Mat1b& img : test_images())
+    for (const EdgeParams& p : {EdgeParams{}, with_thresholds(2, 1), with_thresholds(30, 6), with_thresholds(8, 8)}) {
+      EdgeMap a, b;
+      ref_->edges(img, edge_plan(p), a);
+      tested_->edges(img, edge_plan(p), b);
+      expect_equal_maps(a, b, size_of(img) + " thresholds " + std::to_string(p.high_threshold));
+      total += static_cast<int>(a.edges.size());
+      // Hysteresis kept weak edges (low < high), so linking was exercised.
+      if (p.low_threshold < p.high_threshold && img.total() > 10000) {
+        EXPECT_GT(static_cast<int>(a.edges.size()), a.strong);
+      }
+    }
+  EXPECT_GT(total, 100000);
+}
+
+TEST_P(Equivalence, ReusedBuffersGiveTheSameEdgesWhenTheSizeChanges) {
+  for (const cv::Mat1b& img : {random_image(640, 480, 7), random_image(31, 9, 8), random_image(640, 480, 9)}) {
+    EdgeMap a, b;
+    ref_->edges(img, edge_plan({}), a);
+    tested_->edges(img, edge_plan({}), b);
+    expect_equal_maps(a, b, size_of(img));
+  }
+}
+
+TEST_P(Equivalence, EdgesOfAViewIntoALargerImageEqualTheReference) {
+  const cv::Mat1b whole = random_image(200, 120, 12);
+  const cv::Mat1b view = whole(cv::Rect(13, 7, 150, 100));  // rows not contiguous
+  EdgeMap a, b;
+  ref_->edges(view, edge_plan({}), a);
+  tested_->edges(view, edge_plan({}), b);
+  expect_equal_maps(a, b, "a 150x100 view");
+}
+
+TEST_P(Equivalence, DistanceEqualsTheReference) {
+  for (const cv::Mat1b& img : test_images())
+    for (const EdgeParams& p : {EdgeParams{}, with_thresholds(60, 30)}) {  // dense and sparse maps
+      EdgeMap e;
+      ref_->edges(img, edge_plan(p), e);
+      for (const int radius : {0, 1, 3, 10, 25, 4000}) {  // 4000: the whole image, an unbounded transform
+        if (radius > 25 && img.total() > 100000) continue;  // the reference's window is O(width) a pixel there
+        DistanceField a, b;
+        ref_->distance(e, {radius}, a);
+        tested_->distance(e, {radius}, b);
+        EXPECT_EQ(cv::countNonZero(a.squared != b.squared), 0) << size_of(img) << " radius " << radius;
+        EXPECT_EQ(cv::countNonZero(a.nearest != b.nearest), 0) << size_of(img) << " radius " << radius;
+      }
+    }
+  // No edge at all: every distance "none".
+  EdgeMap empty;
+  ref_->edges(cv::Mat1b(9, 13, uchar(40)), edge_plan({}), empty);
+  DistanceField d;
+  tested_->distance(empty, {}, d);
+  EXPECT_EQ(cv::countNonZero(d.nearest != -1), 0);
+}
+
+TEST_P(Equivalence, SearchEqualsTheReference) {
+  std::mt19937 rng(11);
+  for (const cv::Mat1b& img : test_images()) {
+    EdgeMap target;
+    ref_->edges(img, edge_plan({}), target);
+    if (target.edges.empty()) continue;
+    const std::vector<SearchRequest> requests = random_requests(target, 3000, rng);
+    std::vector<SearchResult> a, b;
+    ref_->search(target, requests, {}, a);
+    tested_->search(target, requests, {}, b);
+    ASSERT_EQ(a.size(), b.size());
+    int with_candidates = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_TRUE(a[i].count == b[i].count && a[i].mean_t == b[i].mean_t && a[i].variance == b[i].variance)
+          << size_of(img) << " request " << i << ": " << a[i].count << " / " << b[i].count << " candidates";
+      with_candidates += a[i].count > 0;
+    }
+    if (img.total() > 10000) {
+      EXPECT_GT(with_candidates, 300) << size_of(img);
+    }
+  }
+  // No request: nothing to do, nothing returned.
+  std::vector<SearchResult> none(3);
+  EdgeMap target;
+  ref_->edges(random_image(20, 10, 3), edge_plan({}), target);
+  tested_->search(target, {}, {}, none);
+  EXPECT_TRUE(none.empty());
+}
+
+TEST_P(Equivalence, WholeDetectorEqualsTheReferenceOnGeneratedSequences) {
+  expect_same_runs(GetParam(), generated("pole", 30), "pole", Mode::stereo);
+  expect_same_runs(GetParam(), generated("cable", 30), "cable", Mode::stereo);
+  expect_same_runs(GetParam(), generated("cable", 30), "cable_mono", Mode::mono);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Equivalence, ::testing::Values("simd", "opencl"),
+                         [](const auto& param_info) { return param_info.param; });
+
+}  // namespace

@@ -1,0 +1,93 @@
+// What is particular to the OpenCL backend: choosing a device, falling back to
+// simd, the build log, and hysteresis that has to cross many tiles. Its
+// equivalence with the reference: test_backend_equivalence.cpp.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <opencv2/imgproc.hpp>
+
+#include "equivalence.hpp"
+#include "host/opencl/backend.hpp"
+#include "host/opencl/program.hpp"
+
+using namespace thinobs;
+using namespace thinobs::test;
+
+TEST(OpenCl, ListsAndChoosesDevices) {
+  const auto devices = opencl::list_devices();
+  ASSERT_FALSE(devices.empty()) << "no OpenCL device: tools/setup.sh installs pocl-opencl-icd";
+  for (const auto& d : devices) std::cout << opencl::describe(d) << "\n";
+  const auto& first = devices.front();
+  const std::string by_number = std::to_string(first.platform) + ":" + std::to_string(first.index);
+  EXPECT_EQ(opencl::choose_device(by_number).name, first.name);
+  EXPECT_EQ(opencl::choose_device(std::to_string(first.platform)).platform, first.platform);
+  EXPECT_EQ(opencl::choose_device(first.name.substr(0, 4)).platform_name, first.platform_name);  // a part, any case
+  try {
+    opencl::choose_device("no-such-device-anywhere");
+    FAIL() << "an unknown device was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(first.name), std::string::npos) << "the error lists what exists: " << e.what();
+  }
+  EXPECT_THROW(opencl::choose_device("7:3"), std::runtime_error);
+}
+
+TEST(OpenCl, TheEnvironmentNamesTheDeviceWhenNoOptionDoes) {
+  const auto devices = opencl::list_devices();
+  ASSERT_FALSE(devices.empty());
+  setenv(opencl::kDeviceVariable, "no-such-device-anywhere", 1);
+  EXPECT_THROW(opencl::choose_device(""), std::runtime_error);
+  EXPECT_NO_THROW(opencl::choose_device(devices.front().name));  // an option wins over the variable
+  unsetenv(opencl::kDeviceVariable);
+  EXPECT_NO_THROW(opencl::choose_device(""));
+}
+
+TEST(OpenCl, AnUnavailableDeviceFallsBackToSimdAndSaysSo) {
+  testing::internal::CaptureStderr();
+  const auto b = make_backend("opencl", "no-such-device-anywhere");
+  const std::string said = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(b->name(), "simd");
+  EXPECT_NE(said.find("running on simd"), std::string::npos) << said;
+  EXPECT_NE(said.find("no-such-device-anywhere"), std::string::npos) << said;
+}
+
+TEST(OpenCl, ABuildFailureCarriesTheBuildLog) {
+  const auto device = opencl::choose_device("");
+  const cl::Context context(device.device);
+  const std::string broken = "#line 1 \"kernels/broken.cl\"\n__kernel void k(__global int* a) { a[0] = undefined_name; }\n";
+  try {
+    opencl::build_source(context, device, broken, "-cl-std=CL1.2");
+    FAIL() << "a broken kernel built";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("did not build"), std::string::npos) << what;
+    EXPECT_NE(what.find("undefined_name"), std::string::npos) << "the log names the error: " << what;
+  }
+  // The real kernels build, once for the process, with options from the device.
+  const opencl::Program& p = opencl::program_for(device);
+  EXPECT_EQ(&p, &opencl::program_for(device));
+  EXPECT_NE(p.options.find("-DTILE_W=" + std::to_string(p.tile_w)), std::string::npos);
+  std::cout << "built with: " << p.options << "\n";
+}
+
+TEST(OpenCl, HysteresisFollowsAWeakSpiralFromOneStrongEnd) {
+  // A faint spiral, bright only at its outer end: linking must run its whole
+  // length, through many tiles and back, pass after pass.
+  cv::Mat1b img(240, 320, uchar(100));
+  std::vector<cv::Point> spiral;
+  for (double a = 0; a < 6 * 2 * CV_PI; a += 0.002) {
+    const double r = 4 + 16 * a / (2 * CV_PI);
+    spiral.emplace_back(160 + static_cast<int>(r * std::cos(a)), 120 + static_cast<int>(r * std::sin(a)));
+  }
+  const std::size_t bright = spiral.size() * 39 / 40;
+  cv::polylines(img, std::vector<cv::Point>(spiral.begin(), spiral.begin() + bright + 1), false, cv::Scalar(130), 3);
+  cv::polylines(img, std::vector<cv::Point>(spiral.begin() + bright, spiral.end()), false, cv::Scalar(250), 3);
+  EdgeParams p;
+  p.high_threshold = 30, p.low_threshold = 2;
+  const auto ref = make_backend("ref"), cl = make_opencl_backend("");
+  EdgeMap a, b;
+  ref->edges(img, edge_plan(p), a);
+  cl->edges(img, edge_plan(p), b);
+  expect_equal_maps(a, b, "spiral");
+  EXPECT_GT(static_cast<int>(a.edges.size()), 20 * a.strong) << a.strong << " strong, " << a.edges.size() << " in all";
+  EXPECT_GT(a.edges.size(), 3000u);  // both sides of 6 turns
+}
