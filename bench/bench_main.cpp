@@ -4,9 +4,12 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <map>
 
 #include "host/detector.hpp"
+#include "host/opencl/backend.hpp"
 #include "tools/baseline/sgbm.hpp"
 #include "tools/synth/render.hpp"
 #include "tools/synth/scenes.hpp"
@@ -96,7 +99,9 @@ const std::vector<Frame>& sequence(int w, int h) {
 // the frames are processed back and forth (the robot backing up on the way
 // back), one FrameResult reused as a robot's loop would; time per frame. Mono
 // gets the true motion as its odometry prior, as odom0 would give it.
-void BM_Detector(benchmark::State& state, const std::string& backend) {
+void BM_Detector(benchmark::State& state, const std::string& backend, bool profile = false) {
+  // Profiling makes the OpenCL queue record every command's device time.
+  if (profile) setenv(kProfileVariable, "1", 1);
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
   const auto& frames = sequence(w, h);
   const RectifiedGeometry g = synth::CameraRig::ground_robot(w, h).geometry();
@@ -104,6 +109,8 @@ void BM_Detector(benchmark::State& state, const std::string& backend) {
   config.backend = backend;
   config.mode = state.range(2) ? Mode::mono : Mode::stereo;
   Detector det(config, g);
+  if (profile) unsetenv(kProfileVariable);
+  if (det.backend().name() != backend) state.SkipWithError(("no " + backend + " backend here").c_str());
   FrameResult r;
   Timestamp t = 0;
   std::size_t previous = 0;
@@ -118,6 +125,7 @@ void BM_Detector(benchmark::State& state, const std::string& backend) {
     previous = i;
   };
   for (std::size_t i = 0; i < frames.size(); ++i) step(i);
+  const std::vector<DeviceTime> warm = opencl_device_times(det.backend());
   StageTimes sum;
   double edges = 0;
   std::int64_t processed = 0;
@@ -146,6 +154,16 @@ void BM_Detector(benchmark::State& state, const std::string& backend) {
   state.counters["stereo_ms"] = sum.stereo / n;
   state.counters["label_ms"] = sum.labelling / n;
   state.counters["edges"] = edges / processed;
+  // Device time per frame of each OpenCL kernel and transfer: the rest of a
+  // stage's time is launches, waits and host glue.
+  for (const DeviceTime& d : opencl_device_times(det.backend())) {
+    double before = 0;
+    for (const DeviceTime& e : warm)
+      if (e.what == d.what) before = e.ms;
+    std::string name = "cl_" + d.what + "_ms";
+    std::replace(name.begin(), name.end(), ' ', '_');
+    state.counters[name] = (d.ms - before) / n;
+  }
   // The process's peak so far (rendering included): run one size alone for its own peak.
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -157,6 +175,13 @@ void detector_sizes(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK_CAPTURE(BM_Detector, ref, std::string("ref"))->Apply(detector_sizes);
 BENCHMARK_CAPTURE(BM_Detector, simd, std::string("simd"))->Apply(detector_sizes);
+BENCHMARK_CAPTURE(BM_Detector, opencl, std::string("opencl"))->Apply(detector_sizes);
+BENCHMARK_CAPTURE(BM_Detector, opencl_profiled, std::string("opencl"), true)
+    ->ArgNames({"w", "h", "mono"})
+    ->Args({640, 480, 0})
+    ->Args({1280, 720, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -1,5 +1,6 @@
 // What is particular to the OpenCL backend: choosing a device, falling back to
-// simd, the build log, and hysteresis that has to cross many tiles. Its
+// simd, the build log, and both hysteresis schemes, also where linking has to
+// cross many tiles. Its
 // equivalence with the reference: test_backend_equivalence.cpp.
 #include <gtest/gtest.h>
 
@@ -83,11 +84,30 @@ TEST(OpenCl, HysteresisFollowsAWeakSpiralFromOneStrongEnd) {
   cv::polylines(img, std::vector<cv::Point>(spiral.begin() + bright, spiral.end()), false, cv::Scalar(250), 3);
   EdgeParams p;
   p.high_threshold = 30, p.low_threshold = 2;
-  const auto ref = make_backend("ref"), cl = make_opencl_backend("");
-  EdgeMap a, b;
+  const auto ref = make_backend("ref");
+  EdgeMap a;
   ref->edges(img, edge_plan(p), a);
-  cl->edges(img, edge_plan(p), b);
-  expect_equal_maps(a, b, "spiral");
+  for (const auto scheme : {opencl::HysteresisScheme::serial_tiles, opencl::HysteresisScheme::group_tiles}) {
+    EdgeMap b;
+    make_opencl_backend("", scheme)->edges(img, edge_plan(p), b);
+    expect_equal_maps(a, b, scheme == opencl::HysteresisScheme::serial_tiles ? "spiral, serial tiles" : "spiral, group tiles");
+  }
   EXPECT_GT(static_cast<int>(a.edges.size()), 20 * a.strong) << a.strong << " strong, " << a.edges.size() << " in all";
   EXPECT_GT(a.edges.size(), 3000u);  // both sides of 6 turns
+}
+
+TEST(OpenCl, BothHysteresisSchemesEqualTheReference) {
+  // The default scheme runs in the Backends/Equivalence tests; here the other
+  // one too, so that a GPU's scheme is tested on PoCL's CPU device.
+  const auto ref = make_backend("ref");
+  for (const auto scheme : {opencl::HysteresisScheme::serial_tiles, opencl::HysteresisScheme::group_tiles}) {
+    const auto cl = make_opencl_backend("", scheme);
+    for (const cv::Mat1b& img : test_images())
+      for (const EdgeParams& p : {EdgeParams{}, with_thresholds(2, 1), with_thresholds(30, 6)}) {
+        EdgeMap a, b;
+        ref->edges(img, edge_plan(p), a);
+        cl->edges(img, edge_plan(p), b);
+        expect_equal_maps(a, b, size_of(img) + (scheme == opencl::HysteresisScheme::serial_tiles ? " serial" : " group"));
+      }
+  }
 }

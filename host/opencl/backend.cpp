@@ -6,7 +6,9 @@
 // is a copy in the same memory.
 #include "host/opencl/backend.hpp"
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdlib>
 #include <utility>
 
 #include "host/opencl/program.hpp"
@@ -38,11 +40,18 @@ class Buffer {
   std::size_t size_ = 0;
 };
 
+struct Kernel {
+  Kernel(const cl::Program& program, const char* function) : kernel(program, function), name(function) {}
+  cl::Kernel kernel;
+  std::string name;
+};
+
 class OpenClBackend final : public Backend {
  public:
-  explicit OpenClBackend(const opencl::Program& p)
+  OpenClBackend(const opencl::Program& p, bool profile)
       : p_(p),
-        queue_(p.context, p.device.device),
+        queue_(p.context, p.device.device, profile ? CL_QUEUE_PROFILING_ENABLE : 0),
+        profile_(profile),
         blur_rows_(p.program, "blur_rows"),
         blur_columns_(p.program, "blur_columns"),
         classify_(p.program, "classify"),
@@ -54,88 +63,108 @@ class OpenClBackend final : public Backend {
         distance_rows_(p.program, "distance_rows"),
         search_(p.program, "search_segments") {}
 
+  const std::vector<DeviceTime>& device_times() const { return times_; }
+
   std::string name() const override { return "opencl"; }
   std::string device() const override { return p_.device.platform_name + " / " + p_.device.name; }
 
   void edges(const cv::Mat1b& grey_in, const EdgePlan& plan, EdgeMap& out) override {
-    const cv::Mat1b grey = grey_in.isContinuous() ? grey_in : grey_in.clone();
+    const cv::Mat1b grey = continuous(grey_in);
     const int W = grey.cols, H = grey.rows;
     const std::size_t pixels = grey.total();
     const cl::Context& c = p_.context;
-    queue_.enqueueWriteBuffer(grey_.at_least(c, pixels), CL_FALSE, 0, pixels, grey.data);
+    write("write image", grey_.at_least(c, pixels), pixels, grey.data);
     blur(plan.taps0, taps0_, W, H, b0_.at_least(c, pixels * 2));
     blur(plan.taps1, taps1_, W, H, b1_.at_least(c, pixels * 2));
     run_2d(classify_, W, H, b0_(), b1_(), W, H, plan.high_sq, plan.low_sq, level_.at_least(c, pixels),
            mask_[0].at_least(c, pixels));
     mask_[1].at_least(c, pixels);
-    int final_mask = hysteresis(W, H);
-
-    cl::Buffer& mask = mask_[final_mask]();
+    cl::Buffer& mask = mask_[hysteresis(W, H)]();
     run_1d(count_rows_, H, mask, level_(), W, H, row_edges_.at_least(c, H * 4), row_strong_.at_least(c, H * 4));
     run_1d(row_offsets_, 1, row_edges_(), row_strong_(), H, offsets_.at_least(c, H * 4), totals_.at_least(c, 8));
     run_1d(list_edges_, H, mask, b0_(), b1_(), W, H, offsets_(), static_cast<float>(EdgePlan::kGradientScale),
            index_.at_least(c, pixels * 4), edge_list_.at_least(c, pixels * sizeof(EdgePixel)));
     int totals[2] = {0, 0};
-    queue_.enqueueReadBuffer(totals_(), CL_TRUE, 0, sizeof totals, totals);
+    read("read edge count", totals_(), sizeof totals, totals, CL_TRUE);
     out.strong = totals[1];
     out.edges.resize(static_cast<std::size_t>(totals[0]));
     out.mask.create(H, W);
     out.index.create(H, W);
-    if (totals[0] > 0)
-      queue_.enqueueReadBuffer(edge_list_(), CL_FALSE, 0, out.edges.size() * sizeof(EdgePixel), out.edges.data());
-    queue_.enqueueReadBuffer(mask, CL_FALSE, 0, pixels, out.mask.data);
-    queue_.enqueueReadBuffer(index_(), CL_TRUE, 0, pixels * 4, out.index.data);
+    read("read edge list", edge_list_(), out.edges.size() * sizeof(EdgePixel), out.edges.data());
+    read("read edge map", mask, pixels, out.mask.data);
+    read("read edge index", index_(), pixels * 4, out.index.data, CL_TRUE);
+    settle();
   }
 
   void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out) override {
-    const int W = edges.mask.cols, H = edges.mask.rows;
-    const std::size_t pixels = edges.mask.total();
+    const cv::Mat1b mask = continuous(edges.mask);
+    const cv::Mat1i index = continuous(edges.index);
+    const int W = mask.cols, H = mask.rows;
+    const std::size_t pixels = mask.total();
     const cl::Context& c = p_.context;
     const int R = std::max(0, params.max_px);
-    queue_.enqueueWriteBuffer(mask_[0].at_least(c, pixels), CL_FALSE, 0, pixels, edges.mask.data);
-    queue_.enqueueWriteBuffer(index_.at_least(c, pixels * 4), CL_FALSE, 0, pixels * 4, edges.index.data);
+    write("write edge map", mask_[0].at_least(c, pixels), pixels, mask.data);
+    write("write edge index", index_.at_least(c, pixels * 4), pixels * 4, index.data);
     run_1d(distance_columns_, W, mask_[0](), W, H, R * R, col_sq_.at_least(c, pixels * 4),
            col_row_.at_least(c, pixels * 4));
     run_2d(distance_rows_, W, H, col_sq_(), col_row_(), index_(), W, H, R, squared_.at_least(c, pixels * 4),
            nearest_.at_least(c, pixels * 4));
     out.squared.create(H, W);
     out.nearest.create(H, W);
-    queue_.enqueueReadBuffer(squared_(), CL_FALSE, 0, pixels * 4, out.squared.data);
-    queue_.enqueueReadBuffer(nearest_(), CL_TRUE, 0, pixels * 4, out.nearest.data);
+    read("read distances", squared_(), pixels * 4, out.squared.data);
+    read("read nearest edges", nearest_(), pixels * 4, out.nearest.data, CL_TRUE);
+    settle();
   }
 
   void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
               std::vector<SearchResult>& out) override {
     out.resize(requests.size());
     if (requests.empty()) return;
-    const int W = target.mask.cols, H = target.mask.rows;
-    const std::size_t pixels = target.index.total();
+    const cv::Mat1i index = continuous(target.index);
+    const int W = index.cols, H = index.rows;
+    const std::size_t pixels = index.total(), n = requests.size();
     const cl::Context& c = p_.context;
     const ref::CandidateCheck check(params);
-    const int n = static_cast<int>(requests.size());
-    queue_.enqueueWriteBuffer(index_.at_least(c, pixels * 4), CL_FALSE, 0, pixels * 4, target.index.data);
-    if (!target.edges.empty())
-      queue_.enqueueWriteBuffer(edge_list_.at_least(c, target.edges.size() * sizeof(EdgePixel)), CL_FALSE, 0,
-                                target.edges.size() * sizeof(EdgePixel), target.edges.data());
-    edge_list_.at_least(c, sizeof(EdgePixel));
-    queue_.enqueueWriteBuffer(requests_.at_least(c, n * sizeof(SearchRequest)), CL_FALSE, 0, n * sizeof(SearchRequest),
-                              requests.data());
-    run_1d(search_, n, index_(), edge_list_(), W, H, requests_(), n, check.ratio2(), check.cos_max2(),
-           results_.at_least(c, n * sizeof(SearchResult)));
-    queue_.enqueueReadBuffer(results_(), CL_TRUE, 0, n * sizeof(SearchResult), out.data());
+    write("write edge index", index_.at_least(c, pixels * 4), pixels * 4, index.data);
+    write("write edge list", edge_list_.at_least(c, target.edges.size() * sizeof(EdgePixel)),
+          target.edges.size() * sizeof(EdgePixel), target.edges.data());
+    write("write requests", requests_.at_least(c, n * sizeof(SearchRequest)), n * sizeof(SearchRequest),
+          requests.data());
+    run_1d(search_, static_cast<int>(n), index_(), edge_list_(), W, H, requests_(), static_cast<int>(n), check.ratio2(),
+           check.cos_max2(), results_.at_least(c, n * sizeof(SearchResult)));
+    read("read results", results_(), n * sizeof(SearchResult), out.data(), CL_TRUE);
+    settle();
   }
 
  private:
-  template <typename... Args>
-  void run_2d(cl::Kernel& k, int W, int H, Args&&... args) {
-    set_args(k, 0, std::forward<Args>(args)...);
-    queue_.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(W, p_.local_x), round_up(H, p_.local_y)),
-                                cl::NDRange(p_.local_x, p_.local_y));
+  template <typename M>
+  static M continuous(const M& m) {
+    return m.isContinuous() ? m : M(m.clone());
+  }
+
+  // Each command's event, when profiling, under the name it is summed by.
+  cl::Event* event(const std::string& what) {
+    if (!profile_) return nullptr;
+    pending_.emplace_back(what, cl::Event());
+    return &pending_.back().second;
+  }
+  void write(const std::string& what, cl::Buffer& b, std::size_t bytes, const void* data) {
+    if (bytes) queue_.enqueueWriteBuffer(b, CL_FALSE, 0, bytes, data, nullptr, event(what));
+  }
+  void read(const std::string& what, cl::Buffer& b, std::size_t bytes, void* data, cl_bool blocking = CL_FALSE) {
+    if (bytes) queue_.enqueueReadBuffer(b, blocking, 0, bytes, data, nullptr, event(what));
   }
   template <typename... Args>
-  void run_1d(cl::Kernel& k, int n, Args&&... args) {
-    set_args(k, 0, std::forward<Args>(args)...);
-    queue_.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(round_up(n, p_.local_1d)), cl::NDRange(p_.local_1d));
+  void run_2d(Kernel& k, int W, int H, Args&&... args) {
+    set_args(k.kernel, 0, std::forward<Args>(args)...);
+    queue_.enqueueNDRangeKernel(k.kernel, cl::NullRange, cl::NDRange(round_up(W, p_.local_x), round_up(H, p_.local_y)),
+                                cl::NDRange(p_.local_x, p_.local_y), nullptr, event(k.name));
+  }
+  template <typename... Args>
+  void run_1d(Kernel& k, int n, Args&&... args) {
+    set_args(k.kernel, 0, std::forward<Args>(args)...);
+    queue_.enqueueNDRangeKernel(k.kernel, cl::NullRange, cl::NDRange(round_up(n, p_.local_1d)),
+                                cl::NDRange(p_.local_1d), nullptr, event(k.name));
   }
   static void set_args(cl::Kernel&, int) {}
   template <typename T, typename... Rest>
@@ -143,13 +172,24 @@ class OpenClBackend final : public Backend {
     k.setArg(i, std::forward<T>(first));
     set_args(k, i + 1, std::forward<Rest>(rest)...);
   }
+  // The queue is idle here (a stage ends with a blocking read): sum the events' times.
+  void settle() {
+    for (auto& [what, e] : pending_) {
+      const double ms = 1e-6 * static_cast<double>(e.getProfilingInfo<CL_PROFILING_COMMAND_END>() -
+                                                   e.getProfilingInfo<CL_PROFILING_COMMAND_START>());
+      auto t = std::find_if(times_.begin(), times_.end(), [&](const DeviceTime& d) { return d.what == what; });
+      if (t == times_.end()) t = times_.insert(times_.end(), DeviceTime{what, 0, 0.0});
+      t->commands += 1, t->ms += ms;
+    }
+    pending_.clear();
+  }
 
   // One Gaussian: its taps (written when they change), rows, then columns.
   void blur(const std::vector<int>& taps, std::pair<Buffer, std::vector<int>>& kept, int W, int H, cl::Buffer& out) {
     const cl::Context& c = p_.context;
     if (kept.second != taps) {
-      queue_.enqueueWriteBuffer(kept.first.at_least(c, taps.size() * 4), CL_TRUE, 0, taps.size() * 4, taps.data());
       kept.second = taps;
+      write("write taps", kept.first.at_least(c, taps.size() * 4), taps.size() * 4, kept.second.data());
     }
     const int radius = static_cast<int>(taps.size()) / 2;
     const std::size_t pixels = static_cast<std::size_t>(W) * H;
@@ -161,15 +201,23 @@ class OpenClBackend final : public Backend {
   int hysteresis(int W, int H) {
     const cl::Context& c = p_.context;
     cl::Buffer& changed = changed_.at_least(c, 4);
-    const cl::NDRange global(round_up(W, p_.tile_w), round_up(H, p_.tile_h)), local(p_.tile_w, p_.tile_h);
+    const int tiles = ((W + p_.tile_w - 1) / p_.tile_w) * ((H + p_.tile_h - 1) / p_.tile_h);
+    dirty_[0].at_least(c, tiles * 4), dirty_[1].at_least(c, tiles * 4);
+    const int one = 1, zero = 0;
+    queue_.enqueueFillBuffer(dirty_[0](), one, 0, tiles * 4, nullptr, event("fill hysteresis tiles"));
+    // Serial tiles: a work-group a tile, so that the cores share them out;
+    // group tiles: the work-group is the tile.
+    const cl::NDRange global = p_.serial_hysteresis ? cl::NDRange(tiles)
+                                                    : cl::NDRange(round_up(W, p_.tile_w), round_up(H, p_.tile_h));
+    const cl::NDRange local = p_.serial_hysteresis ? cl::NDRange(1) : cl::NDRange(p_.tile_w, p_.tile_h);
     int in = 0;
     for (;;) {
-      const int zero = 0;
       int grew = 0;
-      queue_.enqueueWriteBuffer(changed, CL_FALSE, 0, 4, &zero);
-      set_args(hysteresis_, 0, level_(), mask_[in](), W, H, mask_[1 - in](), changed);
-      queue_.enqueueNDRangeKernel(hysteresis_, cl::NullRange, global, local);
-      queue_.enqueueReadBuffer(changed, CL_TRUE, 0, 4, &grew);
+      write("write hysteresis flag", changed, 4, &zero);
+      set_args(hysteresis_.kernel, 0, level_(), mask_[in](), W, H, mask_[1 - in](), changed, dirty_[in](),
+               dirty_[1 - in]());
+      queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, global, local, nullptr, event(hysteresis_.name));
+      read("read hysteresis flag", changed, 4, &grew, CL_TRUE);
       in = 1 - in;
       if (!grew) return in;
     }
@@ -177,17 +225,27 @@ class OpenClBackend final : public Backend {
 
   const opencl::Program& p_;
   cl::CommandQueue queue_;
-  cl::Kernel blur_rows_, blur_columns_, classify_, hysteresis_, count_rows_, row_offsets_, list_edges_,
-      distance_columns_, distance_rows_, search_;
-  Buffer grey_, rows_, b0_, b1_, level_, mask_[2], changed_, row_edges_, row_strong_, offsets_, totals_, index_,
+  bool profile_;
+  std::vector<std::pair<std::string, cl::Event>> pending_;
+  std::vector<DeviceTime> times_;
+  Kernel blur_rows_, blur_columns_, classify_, hysteresis_, count_rows_, row_offsets_, list_edges_, distance_columns_,
+      distance_rows_, search_;
+  Buffer grey_, rows_, b0_, b1_, level_, mask_[2], dirty_[2], changed_, row_edges_, row_strong_, offsets_, totals_, index_,
       edge_list_, col_sq_, col_row_, squared_, nearest_, requests_, results_;
   std::pair<Buffer, std::vector<int>> taps0_, taps1_;
 };
 
 }  // namespace
 
-std::unique_ptr<Backend> make_opencl_backend(const std::string& device_spec) {
-  return std::make_unique<OpenClBackend>(opencl::program_for(opencl::choose_device(device_spec)));
+std::unique_ptr<Backend> make_opencl_backend(const std::string& device_spec, opencl::HysteresisScheme scheme) {
+  const char* profile = std::getenv(kProfileVariable);
+  return std::make_unique<OpenClBackend>(opencl::program_for(opencl::choose_device(device_spec), scheme),
+                                         profile && std::string(profile) == "1");
+}
+
+std::vector<DeviceTime> opencl_device_times(const Backend& backend) {
+  const auto* b = dynamic_cast<const OpenClBackend*>(&backend);
+  return b ? b->device_times() : std::vector<DeviceTime>{};
 }
 
 }  // namespace thinobs

@@ -30,6 +30,7 @@ void choose_launch_shapes(Program& p) {
 
 std::string options_for(const Program& p) {
   std::string o = "-cl-std=CL1.2 -DBLUR_SHIFT=" + std::to_string(2 * EdgePlan::kTapBits - EdgePlan::kBlurBits) +
+                  " -DHYSTERESIS_SERIAL=" + std::to_string(p.serial_hysteresis ? 1 : 0) +
                   " -DTILE_W=" + std::to_string(p.tile_w) + " -DTILE_H=" + std::to_string(p.tile_h);
   // Division and square root as the host rounds them: the same bits as ref/.
   if (p.device.correctly_rounded) o += " -cl-fp32-correctly-rounded-divide-sqrt";
@@ -38,11 +39,18 @@ std::string options_for(const Program& p) {
 
 // The largest tile that both the device and the built kernel take (its
 // registers and local memory can lower the device's limit).
-std::unique_ptr<Program> build(const DeviceInfo& device) {
+std::unique_ptr<Program> build(const DeviceInfo& device, bool serial_hysteresis) {
   auto p = std::make_unique<Program>();
   p->device = device;
+  p->serial_hysteresis = serial_hysteresis;
   p->context = cl::Context(device.device);
   choose_launch_shapes(*p);
+  if (serial_hysteresis) {  // a work-item a tile: its stack of TILE_W * TILE_H ushorts is private memory
+    p->tile_w = 64, p->tile_h = 32;
+    p->options = options_for(*p);
+    p->program = build_source(p->context, device, kernel_source(), p->options);
+    return p;
+  }
   for (const auto& [w, h] : kTiles) {
     if (!tile_fits(device, w, h)) continue;
     p->tile_w = w, p->tile_h = h;
@@ -74,12 +82,13 @@ cl::Program build_source(const cl::Context& context, const DeviceInfo& device, c
   return program;
 }
 
-const Program& program_for(const DeviceInfo& device) {
+const Program& program_for(const DeviceInfo& device, HysteresisScheme scheme) {
   static std::mutex mutex;
-  static std::map<cl_device_id, std::unique_ptr<Program>> built;
+  static std::map<std::pair<cl_device_id, bool>, std::unique_ptr<Program>> built;
+  const bool serial = scheme == HysteresisScheme::automatic ? device.type == "CPU" : scheme == HysteresisScheme::serial_tiles;
   const std::lock_guard<std::mutex> lock(mutex);
-  std::unique_ptr<Program>& p = built[device.device()];
-  if (!p) p = build(device);
+  std::unique_ptr<Program>& p = built[{device.device(), serial}];
+  if (!p) p = build(device, serial);
   return *p;
 }
 
