@@ -23,12 +23,12 @@ __kernel void distance_columns(__global const uchar* mask, int W, int H, int R2,
   }
 }
 
-// Phase 2, one work-item a pixel: the least (x - i)^2 + G(i) over the columns
-// within R (the leftmost on a tie); INT_MAX and -1 beyond R.
-__kernel void distance_rows(__global const int* col_sq, __global const int* col_row, __global const int* index, int W,
-                            int H, int R, __global int* squared, __global int* nearest) {
-  const int x = get_global_id(0), y = get_global_id(1);
-  if (x >= W || y >= H) return;
+// Phase 2, one work-item a pixel (PIXELS_PER_ITEM of a row): the least
+// (x - i)^2 + G(i) over the columns within R (the leftmost on a tie); INT_MAX
+// and -1 beyond R.
+static inline void nearest_in_window(__global const int* col_sq, __global const int* col_row,
+                                     __global const int* index, int W, int R, int x, int y, __global int* squared,
+                                     __global int* nearest) {
   int best = FAR_SQUARED, arg = -1;
   const int lo = max(0, x - R), hi = min(W - 1, x + R);
   for (int i = lo; i <= hi; ++i) {
@@ -41,4 +41,33 @@ __kernel void distance_rows(__global const int* col_sq, __global const int* col_
   const int none = best > R * R;
   squared[y * W + x] = none ? INT_MAX : best;
   nearest[y * W + x] = none ? -1 : index[col_row[y * W + arg] * W + arg];
+}
+
+__kernel void distance_rows(__global const int* col_sq, __global const int* col_row, __global const int* index, int W,
+                            int H, int R, __global int* squared, __global int* nearest) {
+  const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
+  if (x0 >= W || y >= H) return;
+#if PIXELS_PER_ITEM > 1
+  if (x0 >= R && x0 + PIXELS_PER_ITEM + R <= W) {
+    // The same columns in the same order for every lane: i = x - R ... x + R.
+    intV best = (intV)(FAR_SQUARED), arg = (intV)(-1);
+    const intV lane = vloadV(0, kLane);
+    for (int o = -R; o <= R; ++o) {
+      const intV v = (intV)(o * o) + vloadV(0, col_sq + y * W + x0 + o);
+      const intV better = v < best;
+      best = select(best, v, better);
+      arg = select(arg, lane + (intV)(x0 + o), better);
+    }
+    int b[PIXELS_PER_ITEM], a[PIXELS_PER_ITEM];
+    vstoreV(best, 0, b);
+    vstoreV(arg, 0, a);
+    for (int j = 0; j < PIXELS_PER_ITEM; ++j) {
+      const int none = b[j] > R * R;
+      squared[y * W + x0 + j] = none ? INT_MAX : b[j];
+      nearest[y * W + x0 + j] = none ? -1 : index[col_row[y * W + a[j]] * W + a[j]];
+    }
+    return;
+  }
+#endif
+  for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x) nearest_in_window(col_sq, col_row, index, W, R, x, y, squared, nearest);
 }

@@ -2,27 +2,47 @@
 // zero crossings with the gradient's thresholds, hysteresis by tiles repeated
 // until stable, and the edge list in raster order. One work-item a pixel
 // except where a row is walked in order (counting and listing edges).
-// Build options: BLUR_SHIFT (2 * tap bits - blur bits), HYSTERESIS_SERIAL, TILE_W, TILE_H.
+// Build options: BLUR_SHIFT (2 * tap bits - blur bits), PIXELS_PER_ITEM, HYSTERESIS_SERIAL, TILE_W, TILE_H.
 
 // Rows of one Gaussian, replicated borders: at most 255 * 256.
 __kernel void blur_rows(__global const uchar* grey, int W, int H, __constant int* taps, int radius,
                         __global int* rows) {
-  const int x = get_global_id(0), y = get_global_id(1);
-  if (x >= W || y >= H) return;
+  const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
+  if (x0 >= W || y >= H) return;
   __global const uchar* row = grey + y * W;
-  int sum = 0;
-  for (int k = -radius; k <= radius; ++k) sum += taps[k + radius] * (int)row[clamp_index(x + k, W)];
-  rows[y * W + x] = sum;
+#if PIXELS_PER_ITEM > 1
+  if (x0 >= radius && x0 + PIXELS_PER_ITEM + radius <= W) {
+    intV sum = (intV)(0);
+    for (int k = -radius; k <= radius; ++k) sum += taps[k + radius] * convert_intV(vloadV(0, row + x0 + k));
+    vstoreV(sum, 0, rows + y * W + x0);
+    return;
+  }
+#endif
+  for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x) {
+    int sum = 0;
+    for (int k = -radius; k <= radius; ++k) sum += taps[k + radius] * (int)row[clamp_index(x + k, W)];
+    rows[y * W + x] = sum;
+  }
 }
 
 // Then columns, rounded half up to 1/16 grey level.
 __kernel void blur_columns(__global const int* rows, int W, int H, __constant int* taps, int radius,
                            __global ushort* blurred) {
-  const int x = get_global_id(0), y = get_global_id(1);
-  if (x >= W || y >= H) return;
-  int sum = 0;
-  for (int k = -radius; k <= radius; ++k) sum += taps[k + radius] * rows[clamp_index(y + k, H) * W + x];
-  blurred[y * W + x] = (ushort)((sum + (1 << (BLUR_SHIFT - 1))) >> BLUR_SHIFT);
+  const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
+  if (x0 >= W || y >= H) return;
+#if PIXELS_PER_ITEM > 1
+  if (x0 + PIXELS_PER_ITEM <= W) {
+    intV sum = (intV)(0);
+    for (int k = -radius; k <= radius; ++k) sum += taps[k + radius] * vloadV(0, rows + clamp_index(y + k, H) * W + x0);
+    vstoreV(convert_ushortV((sum + (1 << (BLUR_SHIFT - 1))) >> BLUR_SHIFT), 0, blurred + y * W + x0);
+    return;
+  }
+#endif
+  for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x) {
+    int sum = 0;
+    for (int k = -radius; k <= radius; ++k) sum += taps[k + radius] * rows[clamp_index(y + k, H) * W + x];
+    blurred[y * W + x] = (ushort)((sum + (1 << (BLUR_SHIFT - 1))) >> BLUR_SHIFT);
+  }
 }
 
 static inline int dog_at(__global const ushort* b0, __global const ushort* b1, int i) { return (int)b1[i] - (int)b0[i]; }
@@ -31,10 +51,8 @@ static inline int dog_at(__global const ushort* b0, __global const ushort* b1, i
 // counts as positive); the pixel nearer to zero takes it, the left or upper
 // one on a tie. level: 0 nothing, 1 weak, 2 strong; the strong ones start the
 // hysteresis mask.
-__kernel void classify(__global const ushort* b0, __global const ushort* b1, int W, int H, int high_sq, int low_sq,
-                       __global uchar* level, __global uchar* mask) {
-  const int x = get_global_id(0), y = get_global_id(1);
-  if (x >= W || y >= H) return;
+static inline void classify_pixel(__global const ushort* b0, __global const ushort* b1, int W, int H, int high_sq,
+                                  int low_sq, int x, int y, __global uchar* level, __global uchar* mask) {
   const int i = y * W + x;
   const int d = dog_at(b0, b1, i), ad = abs(d);
   const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
@@ -55,6 +73,40 @@ __kernel void classify(__global const ushort* b0, __global const ushort* b1, int
   }
   level[i] = l;
   mask[i] = l == 2 ? 255 : 0;
+}
+
+#if PIXELS_PER_ITEM > 1
+static inline intV dog_v(__global const ushort* b0, __global const ushort* b1, int i) {
+  return convert_intV(vloadV(0, b1 + i)) - convert_intV(vloadV(0, b0 + i));
+}
+// A neighbour on the other side of zero, and this pixel the nearer to zero (or as near, when it is the first of the pair).
+static inline intV takes_crossing(intV d, intV e, int first) {
+  const intV ad = convert_intV(abs(d)), ae = convert_intV(abs(e));
+  return ((d >= 0) ^ (e >= 0)) & (first ? ad <= ae : ad < ae);
+}
+#endif
+
+__kernel void classify(__global const ushort* b0, __global const ushort* b1, int W, int H, int high_sq, int low_sq,
+                       __global uchar* level, __global uchar* mask) {
+  const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
+  if (x0 >= W || y >= H) return;
+#if PIXELS_PER_ITEM > 1
+  if (x0 >= 1 && x0 + PIXELS_PER_ITEM + 1 <= W) {
+    const int i = y * W + x0, up = clamp_index(y - 1, H) * W + x0, down = clamp_index(y + 1, H) * W + x0;
+    const intV d = dog_v(b0, b1, i);
+    intV crossing = takes_crossing(d, dog_v(b0, b1, i - 1), 0) | takes_crossing(d, dog_v(b0, b1, i + 1), 1);
+    if (y > 0) crossing |= takes_crossing(d, dog_v(b0, b1, up), 0);
+    if (y + 1 < H) crossing |= takes_crossing(d, dog_v(b0, b1, down), 1);
+    const intV gx = convert_intV(vloadV(0, b0 + i + 1)) - convert_intV(vloadV(0, b0 + i - 1));
+    const intV gy = convert_intV(vloadV(0, b0 + down)) - convert_intV(vloadV(0, b0 + up));
+    const intV m2 = gx * gx + gy * gy;
+    const intV l = crossing & select(select((intV)(0), (intV)(1), m2 >= low_sq), (intV)(2), m2 >= high_sq);
+    vstoreV(convert_ucharV(l), 0, level + i);
+    vstoreV(convert_ucharV(select((intV)(0), (intV)(255), l == 2)), 0, mask + i);
+    return;
+  }
+#endif
+  for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x) classify_pixel(b0, b1, W, H, high_sq, low_sq, x, y, level, mask);
 }
 
 // Hysteresis, one pass, as the device prefers it (HYSTERESIS_SERIAL, chosen

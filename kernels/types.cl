@@ -22,3 +22,20 @@ typedef struct {
 } SearchResult;
 
 static inline int clamp_index(int v, int n) { return v < 0 ? 0 : (v >= n ? n - 1 : v); }
+
+// PIXELS_PER_ITEM (a build option: the device's native int vector width, 1 on
+// most GPUs): a work-item of a per-pixel kernel takes that many pixels of a
+// row, as one vector where they are away from the borders.
+#if PIXELS_PER_ITEM > 1
+#define CAT_(a, b) a##b
+#define CAT(a, b) CAT_(a, b)
+#define intV CAT(int, PIXELS_PER_ITEM)
+#define ushortV CAT(ushort, PIXELS_PER_ITEM)
+#define ucharV CAT(uchar, PIXELS_PER_ITEM)
+#define vloadV CAT(vload, PIXELS_PER_ITEM)
+#define vstoreV CAT(vstore, PIXELS_PER_ITEM)
+#define convert_intV CAT(convert_int, PIXELS_PER_ITEM)
+#define convert_ushortV CAT(convert_ushort, PIXELS_PER_ITEM)
+#define convert_ucharV CAT(convert_uchar, PIXELS_PER_ITEM)
+__constant int kLane[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+#endif

@@ -1,11 +1,12 @@
 // What is particular to the OpenCL backend: choosing a device, falling back to
-// simd, the build log, and both hysteresis schemes, also where linking has to
-// cross many tiles. Its
+// simd, the build log, and the kernels shaped for a GPU as well as for a CPU,
+// also where linking has to cross many tiles. Its
 // equivalence with the reference: test_backend_equivalence.cpp.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "equivalence.hpp"
 #include "host/opencl/backend.hpp"
@@ -87,27 +88,39 @@ TEST(OpenCl, HysteresisFollowsAWeakSpiralFromOneStrongEnd) {
   const auto ref = make_backend("ref");
   EdgeMap a;
   ref->edges(img, edge_plan(p), a);
-  for (const auto scheme : {opencl::HysteresisScheme::serial_tiles, opencl::HysteresisScheme::group_tiles}) {
+  for (const auto shape : {opencl::KernelShape::cpu, opencl::KernelShape::gpu}) {
     EdgeMap b;
-    make_opencl_backend("", scheme)->edges(img, edge_plan(p), b);
-    expect_equal_maps(a, b, scheme == opencl::HysteresisScheme::serial_tiles ? "spiral, serial tiles" : "spiral, group tiles");
+    make_opencl_backend("", shape)->edges(img, edge_plan(p), b);
+    expect_equal_maps(a, b, shape == opencl::KernelShape::cpu ? "spiral, cpu shape" : "spiral, gpu shape");
   }
   EXPECT_GT(static_cast<int>(a.edges.size()), 20 * a.strong) << a.strong << " strong, " << a.edges.size() << " in all";
   EXPECT_GT(a.edges.size(), 3000u);  // both sides of 6 turns
 }
 
-TEST(OpenCl, BothHysteresisSchemesEqualTheReference) {
-  // The default scheme runs in the Backends/Equivalence tests; here the other
-  // one too, so that a GPU's scheme is tested on PoCL's CPU device.
-  const auto ref = make_backend("ref");
-  for (const auto scheme : {opencl::HysteresisScheme::serial_tiles, opencl::HysteresisScheme::group_tiles}) {
-    const auto cl = make_opencl_backend("", scheme);
-    for (const cv::Mat1b& img : test_images())
-      for (const EdgeParams& p : {EdgeParams{}, with_thresholds(2, 1), with_thresholds(30, 6)}) {
-        EdgeMap a, b;
-        ref->edges(img, edge_plan(p), a);
-        cl->edges(img, edge_plan(p), b);
-        expect_equal_maps(a, b, size_of(img) + (scheme == opencl::HysteresisScheme::serial_tiles ? " serial" : " group"));
-      }
-  }
+TEST(OpenCl, TheKernelsShapedForAGpuEqualTheReferenceToo) {
+  // PoCL's CPU device gets the cpu shape in Backends/Equivalence; here it
+  // runs the shape a GPU gets (a pixel a work-item, hysteresis by work-groups)
+  // through every stage, so that both shapes are tested where CI runs.
+  const auto ref = make_backend("ref"), gpu = make_opencl_backend("", opencl::KernelShape::gpu);
+  std::mt19937 rng(5);
+  for (const cv::Mat1b& img : test_images())
+    for (const EdgeParams& p : {EdgeParams{}, with_thresholds(2, 1), with_thresholds(30, 6)}) {
+      EdgeMap a, b;
+      ref->edges(img, edge_plan(p), a);
+      gpu->edges(img, edge_plan(p), b);
+      expect_equal_maps(a, b, size_of(img) + " gpu shape");
+      DistanceField da, db;
+      ref->distance(a, {}, da);
+      gpu->distance(a, {}, db);
+      EXPECT_EQ(cv::countNonZero(da.squared != db.squared), 0) << size_of(img);
+      EXPECT_EQ(cv::countNonZero(da.nearest != db.nearest), 0) << size_of(img);
+      if (a.edges.empty()) continue;
+      const std::vector<SearchRequest> requests = random_requests(a, 500, rng);
+      std::vector<SearchResult> ra, rb;
+      ref->search(a, requests, {}, ra);
+      gpu->search(a, requests, {}, rb);
+      for (std::size_t i = 0; i < ra.size(); ++i)
+        ASSERT_TRUE(ra[i].count == rb[i].count && ra[i].mean_t == rb[i].mean_t && ra[i].variance == rb[i].variance)
+            << size_of(img) << " request " << i;
+    }
 }

@@ -154,10 +154,12 @@ class OpenClBackend final : public Backend {
   void read(const std::string& what, cl::Buffer& b, std::size_t bytes, void* data, cl_bool blocking = CL_FALSE) {
     if (bytes) queue_.enqueueReadBuffer(b, blocking, 0, bytes, data, nullptr, event(what));
   }
+  // A per-pixel kernel: a work-item for each pixels_per_item pixels of a row.
   template <typename... Args>
   void run_2d(Kernel& k, int W, int H, Args&&... args) {
     set_args(k.kernel, 0, std::forward<Args>(args)...);
-    queue_.enqueueNDRangeKernel(k.kernel, cl::NullRange, cl::NDRange(round_up(W, p_.local_x), round_up(H, p_.local_y)),
+    const std::size_t items = (static_cast<std::size_t>(W) + p_.pixels_per_item - 1) / p_.pixels_per_item;
+    queue_.enqueueNDRangeKernel(k.kernel, cl::NullRange, cl::NDRange(round_up(items, p_.local_x), round_up(H, p_.local_y)),
                                 cl::NDRange(p_.local_x, p_.local_y), nullptr, event(k.name));
   }
   template <typename... Args>
@@ -237,9 +239,9 @@ class OpenClBackend final : public Backend {
 
 }  // namespace
 
-std::unique_ptr<Backend> make_opencl_backend(const std::string& device_spec, opencl::HysteresisScheme scheme) {
+std::unique_ptr<Backend> make_opencl_backend(const std::string& device_spec, opencl::KernelShape shape) {
   const char* profile = std::getenv(kProfileVariable);
-  return std::make_unique<OpenClBackend>(opencl::program_for(opencl::choose_device(device_spec), scheme),
+  return std::make_unique<OpenClBackend>(opencl::program_for(opencl::choose_device(device_spec), shape),
                                          profile && std::string(profile) == "1");
 }
 

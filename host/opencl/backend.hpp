@@ -15,9 +15,9 @@ namespace thinobs {
 // std::runtime_error when there is no such device or the kernels do not build.
 // With THINOBS_OPENCL_PROFILE=1 in the environment its queue records every
 // command's device time (opencl_device_times).
-// scheme: how hysteresis runs (host/opencl/program.hpp), by default as the device type prefers.
+// shape: how the kernels are shaped (host/opencl/program.hpp), by default as the device type prefers.
 std::unique_ptr<Backend> make_opencl_backend(const std::string& device_spec,
-                                             opencl::HysteresisScheme scheme = opencl::HysteresisScheme::automatic);
+                                             opencl::KernelShape shape = opencl::KernelShape::automatic);
 
 constexpr const char* kProfileVariable = "THINOBS_OPENCL_PROFILE";
 

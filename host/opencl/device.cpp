@@ -55,6 +55,7 @@ std::vector<DeviceInfo> list_devices() {
       const std::vector<std::size_t> items = devices[d].getInfo<CL_DEVICE_MAX_WORK_ITEM_SIZES>();
       for (std::size_t k = 0; k < 2 && k < items.size(); ++k) info.max_item_sizes[k] = items[k];
       info.local_memory = devices[d].getInfo<CL_DEVICE_LOCAL_MEM_SIZE>();
+      info.native_int_width = static_cast<int>(devices[d].getInfo<CL_DEVICE_NATIVE_VECTOR_WIDTH_INT>());
       info.correctly_rounded = devices[d].getInfo<CL_DEVICE_SINGLE_FP_CONFIG>() & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT;
       info.device = devices[d];
       out.push_back(info);

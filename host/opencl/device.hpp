@@ -14,6 +14,7 @@ struct DeviceInfo {
   std::size_t max_work_group = 1;
   std::size_t max_item_sizes[2] = {1, 1};
   std::size_t local_memory = 0;
+  int native_int_width = 1;        // CL_DEVICE_NATIVE_VECTOR_WIDTH_INT: int lanes of its vector unit
   bool correctly_rounded = false;  // CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT: bit-equal to the reference
   cl::Device device;
 };

@@ -21,8 +21,11 @@ bool tile_fits(const DeviceInfo& d, int w, int h) {
          static_cast<std::size_t>(h) <= d.max_item_sizes[1] && bytes <= d.local_memory;
 }
 
-void choose_launch_shapes(Program& p) {
+void choose_launch_shapes(Program& p, bool cpu) {
   const DeviceInfo& d = p.device;
+  // The device's own vector width, a power of two OpenCL C has vectors of.
+  p.pixels_per_item = 1;
+  while (cpu && p.pixels_per_item < 16 && p.pixels_per_item * 2 <= d.native_int_width) p.pixels_per_item *= 2;
   p.local_x = std::min<std::size_t>(32, std::min(d.max_work_group, d.max_item_sizes[0]));
   p.local_y = std::max<std::size_t>(1, std::min<std::size_t>({4, d.max_work_group / p.local_x, d.max_item_sizes[1]}));
   p.local_1d = std::min<std::size_t>(64, std::min(d.max_work_group, d.max_item_sizes[0]));
@@ -30,7 +33,7 @@ void choose_launch_shapes(Program& p) {
 
 std::string options_for(const Program& p) {
   std::string o = "-cl-std=CL1.2 -DBLUR_SHIFT=" + std::to_string(2 * EdgePlan::kTapBits - EdgePlan::kBlurBits) +
-                  " -DHYSTERESIS_SERIAL=" + std::to_string(p.serial_hysteresis ? 1 : 0) +
+                  " -DPIXELS_PER_ITEM=" + std::to_string(p.pixels_per_item) + " -DHYSTERESIS_SERIAL=" + std::to_string(p.serial_hysteresis ? 1 : 0) +
                   " -DTILE_W=" + std::to_string(p.tile_w) + " -DTILE_H=" + std::to_string(p.tile_h);
   // Division and square root as the host rounds them: the same bits as ref/.
   if (p.device.correctly_rounded) o += " -cl-fp32-correctly-rounded-divide-sqrt";
@@ -39,13 +42,13 @@ std::string options_for(const Program& p) {
 
 // The largest tile that both the device and the built kernel take (its
 // registers and local memory can lower the device's limit).
-std::unique_ptr<Program> build(const DeviceInfo& device, bool serial_hysteresis) {
+std::unique_ptr<Program> build(const DeviceInfo& device, bool cpu) {
   auto p = std::make_unique<Program>();
   p->device = device;
-  p->serial_hysteresis = serial_hysteresis;
+  p->serial_hysteresis = cpu;
   p->context = cl::Context(device.device);
-  choose_launch_shapes(*p);
-  if (serial_hysteresis) {  // a work-item a tile: its stack of TILE_W * TILE_H ushorts is private memory
+  choose_launch_shapes(*p, cpu);
+  if (cpu) {  // a work-item a tile: its stack of TILE_W * TILE_H ushorts is private memory
     p->tile_w = 64, p->tile_h = 32;
     p->options = options_for(*p);
     p->program = build_source(p->context, device, kernel_source(), p->options);
@@ -82,13 +85,13 @@ cl::Program build_source(const cl::Context& context, const DeviceInfo& device, c
   return program;
 }
 
-const Program& program_for(const DeviceInfo& device, HysteresisScheme scheme) {
+const Program& program_for(const DeviceInfo& device, KernelShape shape) {
   static std::mutex mutex;
   static std::map<std::pair<cl_device_id, bool>, std::unique_ptr<Program>> built;
-  const bool serial = scheme == HysteresisScheme::automatic ? device.type == "CPU" : scheme == HysteresisScheme::serial_tiles;
+  const bool cpu = shape == KernelShape::automatic ? device.type == "CPU" : shape == KernelShape::cpu;
   const std::lock_guard<std::mutex> lock(mutex);
-  std::unique_ptr<Program>& p = built[{device.device(), serial}];
-  if (!p) p = build(device, serial);
+  std::unique_ptr<Program>& p = built[{device.device(), cpu}];
+  if (!p) p = build(device, cpu);
   return *p;
 }
 

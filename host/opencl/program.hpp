@@ -12,10 +12,13 @@ namespace thinobs::opencl {
 // build time (the generated kernel_source.cpp).
 const char* kernel_source();
 
-// How hysteresis is run (the kernels' HYSTERESIS_SERIAL): a work-item a tile
-// flooding it alone (CPUs), or a work-group a tile, a work-item a pixel
-// (GPUs). Automatic: by the device type. Both give the same mask.
-enum class HysteresisScheme { automatic, serial_tiles, group_tiles };
+// How the kernels are shaped for a device (all give the same results):
+//   cpu: a vector of the device's native int width of pixels a work-item
+//        (PIXELS_PER_ITEM), hysteresis by a work-item a tile flooding it alone
+//        (HYSTERESIS_SERIAL);
+//   gpu: a pixel a work-item, hysteresis by a work-group a tile;
+//   automatic: cpu on a CPU device, gpu on any other.
+enum class KernelShape { automatic, cpu, gpu };
 
 struct Program {
   DeviceInfo device;
@@ -24,6 +27,7 @@ struct Program {
   cl::Program program;
   std::string options;  // the build options it was built with
   int tile_w = 1, tile_h = 1;            // hysteresis tiles (a work-item or a work-group each)
+  int pixels_per_item = 1;               // of a row, a vector of them, in the per-pixel kernels
   std::size_t local_x = 1, local_y = 1;  // work-group of the per-pixel kernels
   std::size_t local_1d = 1;              // of the per-row, per-column and per-request kernels
 };
@@ -35,6 +39,6 @@ cl::Program build_source(const cl::Context& context, const DeviceInfo& device, c
 
 // Builds on first use for a device and keeps it for the process (thread-safe).
 // Throws std::runtime_error with the device's build log when the build fails.
-const Program& program_for(const DeviceInfo& device, HysteresisScheme scheme = HysteresisScheme::automatic);
+const Program& program_for(const DeviceInfo& device, KernelShape shape = KernelShape::automatic);
 
 }  // namespace thinobs::opencl
