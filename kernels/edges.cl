@@ -110,18 +110,17 @@ __kernel void classify(__global const ushort* b0, __global const ushort* b1, int
 }
 
 // Hysteresis, one pass, as the device prefers it (HYSTERESIS_SERIAL, chosen
-// on the host from the device type). Either way a pass floods tiles from
-// mask_in (each tile and its one-pixel border as they were when the pass
-// began) through the candidates, writes mask_out and sets *changed when it
-// added a pixel; passes repeat until none does. The result is the set of
-// candidates 8-connected to a strong one, whatever the order of work.
+// on the host with the device type). Either way a pass floods tiles through
+// the candidates from what is marked in and around them, sets *changed when
+// it added a pixel, and passes repeat until one adds none: the result is the
+// set of candidates 8-connected to a strong one, whatever the order of work.
 #if HYSTERESIS_SERIAL
-// CPUs: one work-item a TILE_W x TILE_H tile floods it alone with a stack.
-// A tile none of whose 3x3 neighbourhood of tiles changed in the last pass
-// has nothing to add and is copied (tile_dirty: 1 where a tile changed).
-__kernel void hysteresis_pass(__global const uchar* level, __global const uchar* mask_in, int W, int H,
-                              __global uchar* mask_out, __global int* changed, __global const int* dirty_in,
-                              __global int* dirty_out) {
+// CPUs: one work-item a TILE_W x TILE_H tile floods it alone with a stack, in
+// place: a neighbour's border pixel read while its own work-item marks it is
+// either mark, both right, and a tile that added pixels has its neighbours
+// redone in the next pass (tile_dirty: 1 where a tile changed).
+__kernel void hysteresis_pass(__global const uchar* level, __global uchar* mask, int W, int H, __global int* changed,
+                              __global const int* dirty_in, __global int* dirty_out) {
   const int tiles_x = (W + TILE_W - 1) / TILE_W, tiles_y = (H + TILE_H - 1) / TILE_H;
   const int t = get_global_id(0);
   if (t >= tiles_x * tiles_y) return;
@@ -130,24 +129,19 @@ __kernel void hysteresis_pass(__global const uchar* level, __global const uchar*
   int dirty = 0;
   for (int j = max(0, ty - 1); j <= min(tiles_y - 1, ty + 1); ++j)
     for (int i = max(0, tx - 1); i <= min(tiles_x - 1, tx + 1); ++i) dirty |= dirty_in[j * tiles_x + i];
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) mask_out[y * W + x] = mask_in[y * W + x];
   int added = 0;
   if (dirty) {
     ushort stack[TILE_W * TILE_H];
     int top = 0;
-    // Seeds: candidates with a marked neighbour (in the tile: as it grows; around it: as the pass began).
+    // Seeds: candidates with a marked neighbour.
     for (int y = y0; y < y1; ++y)
       for (int x = x0; x < x1; ++x) {
-        if (mask_out[y * W + x] || !level[y * W + x]) continue;
+        if (mask[y * W + x] || !level[y * W + x]) continue;
         int near = 0;
         for (int v = max(0, y - 1); v <= min(H - 1, y + 1); ++v)
-          for (int u = max(0, x - 1); u <= min(W - 1, x + 1); ++u) {
-            const int mine = u >= x0 && u < x1 && v >= y0 && v < y1;
-            near |= (mine ? mask_out[v * W + u] : mask_in[v * W + u]) != 0;
-          }
+          for (int u = max(0, x - 1); u <= min(W - 1, x + 1); ++u) near |= mask[v * W + u] != 0;
         if (!near) continue;
-        mask_out[y * W + x] = 255;
+        mask[y * W + x] = 255;
         stack[top++] = (ushort)((y - y0) * TILE_W + (x - x0));
         ++added;
         // Flood from it through the tile's candidates.
@@ -155,8 +149,8 @@ __kernel void hysteresis_pass(__global const uchar* level, __global const uchar*
           const int k = stack[--top], px = x0 + k % TILE_W, py = y0 + k / TILE_W;
           for (int v = max(y0, py - 1); v <= min(y1 - 1, py + 1); ++v)
             for (int u = max(x0, px - 1); u <= min(x1 - 1, px + 1); ++u)
-              if (!mask_out[v * W + u] && level[v * W + u]) {
-                mask_out[v * W + u] = 255;
+              if (!mask[v * W + u] && level[v * W + u]) {
+                mask[v * W + u] = 255;
                 stack[top++] = (ushort)((v - y0) * TILE_W + (u - x0));
                 ++added;
               }
@@ -167,11 +161,12 @@ __kernel void hysteresis_pass(__global const uchar* level, __global const uchar*
   if (added) *changed = 1;
 }
 #else
-// GPUs: a work-group a tile, a work-item a pixel, rounds in local memory until the tile is stable.
+// GPUs: a work-group a tile, a work-item a pixel, rounds in local memory
+// until the tile is stable; from mask_in (the tile and its border as the pass
+// found them) to mask_out, the host swapping the two between passes.
 __kernel __attribute__((reqd_work_group_size(TILE_W, TILE_H, 1)))
 void hysteresis_pass(__global const uchar* level, __global const uchar* mask_in, int W, int H,
-                     __global uchar* mask_out, __global int* changed, __global const int* dirty_in,
-                     __global int* dirty_out) {
+                     __global uchar* mask_out, __global int* changed) {
   __local uchar tile[TILE_H + 2][TILE_W + 2];
   __local int grew;
   const int lx = get_local_id(0), ly = get_local_id(1);

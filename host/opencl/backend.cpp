@@ -130,7 +130,7 @@ class OpenClBackend final : public Backend {
           target.edges.size() * sizeof(EdgePixel), target.edges.data());
     write("write requests", requests_.at_least(c, n * sizeof(SearchRequest)), n * sizeof(SearchRequest),
           requests.data());
-    run_1d(search_, static_cast<int>(n), index_(), edge_list_(), W, H, requests_(), static_cast<int>(n), check.ratio2(),
+    run_1d_local(search_, static_cast<int>(n), getenv("XLOCAL") ? std::atoi(getenv("XLOCAL")) : p_.local_1d, index_(), edge_list_(), W, H, requests_(), static_cast<int>(n), check.ratio2(),
            check.cos_max2(), results_.at_least(c, n * sizeof(SearchResult)));
     read("read results", results_(), n * sizeof(SearchResult), out.data(), CL_TRUE);
     settle();
@@ -168,6 +168,12 @@ class OpenClBackend final : public Backend {
     queue_.enqueueNDRangeKernel(k.kernel, cl::NullRange, cl::NDRange(round_up(n, p_.local_1d)),
                                 cl::NDRange(p_.local_1d), nullptr, event(k.name));
   }
+  template <typename... Args>
+  void run_1d_local(Kernel& k, int n, std::size_t local, Args&&... args) {
+    set_args(k.kernel, 0, std::forward<Args>(args)...);
+    queue_.enqueueNDRangeKernel(k.kernel, cl::NullRange, cl::NDRange(round_up(n, local)), cl::NDRange(local), nullptr,
+                                event(k.name));
+  }
   static void set_args(cl::Kernel&, int) {}
   template <typename T, typename... Rest>
   static void set_args(cl::Kernel& k, int i, T&& first, Rest&&... rest) {
@@ -203,21 +209,27 @@ class OpenClBackend final : public Backend {
   int hysteresis(int W, int H) {
     const cl::Context& c = p_.context;
     cl::Buffer& changed = changed_.at_least(c, 4);
-    const int tiles = ((W + p_.tile_w - 1) / p_.tile_w) * ((H + p_.tile_h - 1) / p_.tile_h);
-    dirty_[0].at_least(c, tiles * 4), dirty_[1].at_least(c, tiles * 4);
-    const int one = 1, zero = 0;
-    queue_.enqueueFillBuffer(dirty_[0](), one, 0, tiles * 4, nullptr, event("fill hysteresis tiles"));
-    // Serial tiles: a work-group a tile, so that the cores share them out;
-    // group tiles: the work-group is the tile.
-    const cl::NDRange global = p_.serial_hysteresis ? cl::NDRange(tiles)
-                                                    : cl::NDRange(round_up(W, p_.tile_w), round_up(H, p_.tile_h));
-    const cl::NDRange local = p_.serial_hysteresis ? cl::NDRange(1) : cl::NDRange(p_.tile_w, p_.tile_h);
+    const int zero = 0;
     int in = 0;
+    if (p_.serial_hysteresis) {  // in place, a work-group a tile so that the cores share them out
+      const int tiles = ((W + p_.tile_w - 1) / p_.tile_w) * ((H + p_.tile_h - 1) / p_.tile_h);
+      dirty_[0].at_least(c, tiles * 4), dirty_[1].at_least(c, tiles * 4);
+      queue_.enqueueFillBuffer(dirty_[0](), 1, 0, tiles * 4, nullptr, event("fill hysteresis tiles"));
+      for (int pass = 0;; ++pass) {
+        int grew = 0;
+        write("write hysteresis flag", changed, 4, &zero);
+        set_args(hysteresis_.kernel, 0, level_(), mask_[0](), W, H, changed, dirty_[pass % 2](), dirty_[1 - pass % 2]());
+        queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, cl::NDRange(tiles), cl::NDRange(1), nullptr,
+                                    event(hysteresis_.name));
+        read("read hysteresis flag", changed, 4, &grew, CL_TRUE);
+        if (!grew) return 0;
+      }
+    }
+    const cl::NDRange global(round_up(W, p_.tile_w), round_up(H, p_.tile_h)), local(p_.tile_w, p_.tile_h);
     for (;;) {
       int grew = 0;
       write("write hysteresis flag", changed, 4, &zero);
-      set_args(hysteresis_.kernel, 0, level_(), mask_[in](), W, H, mask_[1 - in](), changed, dirty_[in](),
-               dirty_[1 - in]());
+      set_args(hysteresis_.kernel, 0, level_(), mask_[in](), W, H, mask_[1 - in](), changed);
       queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, global, local, nullptr, event(hysteresis_.name));
       read("read hysteresis flag", changed, 4, &grew, CL_TRUE);
       in = 1 - in;
