@@ -2,12 +2,11 @@
 // transform up to a reach R, with the nearest edge, in integers.
 #define FAR_SQUARED (1 << 29)  // ref::kFarSquared: no edge within R in this column
 
-// Phase 1, one work-item a column: the nearest edge in the column (the upper
-// one on a tie), its row and squared distance, FAR_SQUARED beyond R.
-__kernel void distance_columns(__global const uchar* mask, int W, int H, int R2, __global int* col_sq,
-                               __global int* col_row) {
-  const int x = get_global_id(0);
-  if (x >= W) return;
+// Phase 1, one work-item a column (PIXELS_PER_ITEM adjacent columns, on
+// lanes): the nearest edge in the column (the upper one on a tie), its row and
+// squared distance, FAR_SQUARED beyond R.
+static inline void nearest_in_column(__global const uchar* mask, int W, int H, int R2, int x, __global int* col_sq,
+                                     __global int* col_row) {
   int above = -1;
   for (int y = 0; y < H; ++y) {
     if (mask[y * W + x]) above = y;
@@ -21,6 +20,32 @@ __kernel void distance_columns(__global const uchar* mask, int W, int H, int R2,
     col_row[y * W + x] = row;
     col_sq[y * W + x] = row < 0 || (y - row) * (y - row) > R2 ? FAR_SQUARED : (y - row) * (y - row);
   }
+}
+
+__kernel void distance_columns(__global const uchar* mask, int W, int H, int R2, __global int* col_sq,
+                               __global int* col_row) {
+  const int x0 = get_global_id(0) * PIXELS_PER_ITEM;
+  if (x0 >= W) return;
+#if PIXELS_PER_ITEM > 1
+  if (x0 + PIXELS_PER_ITEM <= W) {
+    intV above = (intV)(-1);
+    for (int y = 0; y < H; ++y) {
+      above = select(above, (intV)(y), convert_intV(vloadV(0, mask + y * W + x0)) != 0);
+      vstoreV(above, 0, col_row + y * W + x0);
+    }
+    intV below = (intV)(-1);
+    for (int y = H - 1; y >= 0; --y) {
+      below = select(below, (intV)(y), convert_intV(vloadV(0, mask + y * W + x0)) != 0);
+      intV row = vloadV(0, col_row + y * W + x0);
+      row = select(row, below, (below >= 0) & ((row < 0) | (below - (intV)(y) < (intV)(y) - row)));
+      vstoreV(row, 0, col_row + y * W + x0);
+      const intV d = (intV)(y) - row;
+      vstoreV(select(d * d, (intV)(FAR_SQUARED), (row < 0) | (d * d > R2)), 0, col_sq + y * W + x0);
+    }
+    return;
+  }
+#endif
+  for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x) nearest_in_column(mask, W, H, R2, x, col_sq, col_row);
 }
 
 // Phase 2, one work-item a pixel (PIXELS_PER_ITEM of a row): the least

@@ -1,6 +1,18 @@
 // Stage 3, search (ref/search.cpp is the meaning): one work-item a request
 // walks its segment at unit steps, each pixel once, and summarises the edges
-// on it that pass the candidate check (host/stage_formulas.h).
+// on it that pass the candidate check (host/stage_formulas.h). On a CPU
+// (PIXELS_PER_ITEM > 1) the steps are taken a vector at a time: positions,
+// rounding, bounds and repeats on lanes, the candidates then in step order.
+
+static inline void consider(__global const int* index, __global const EdgePixel* edges, int W, int x, int y,
+                            const SearchRequest* r, float ratio2, float cos_max2, float* n, float* mean, float* m2) {
+  const int e = index[y * W + x];
+  if (e < 0) return;
+  const EdgePixel c = edges[e];
+  if (gradients_match(r->gx, r->gy, c.gx, c.gy, ratio2, cos_max2))
+    summary_add(n, mean, m2, position_on_line(r->origin_x, r->origin_y, r->dir_x, r->dir_y, c.sx, c.sy, c.gx, c.gy));
+}
+
 __kernel void search_segments(__global const int* index, __global const EdgePixel* edges, int W, int H,
                               __global const SearchRequest* requests, int n_requests, float ratio2, float cos_max2,
                               __global SearchResult* results) {
@@ -9,9 +21,32 @@ __kernel void search_segments(__global const int* index, __global const EdgePixe
   const SearchRequest r = requests[i];
   float n = 0.0f, mean = 0.0f, m2 = 0.0f;
   if (r.t_max >= r.t_min) {
-    const int steps = (int)floor(r.t_max - r.t_min);
+    const int steps = (int)floor(r.t_max - r.t_min) + 1;
+#if PIXELS_PER_ITEM > 1
+    // Step k visits p(t_min + k) rounded half up, unless it is outside the
+    // image or the pixel of step k - 1 (a line's pixels never come back).
+    const floatV lane = convert_floatV(vloadV(0, kLane));
+    for (int k0 = 0; k0 < steps; k0 += PIXELS_PER_ITEM) {
+      const floatV k = (floatV)((float)k0) + lane;
+      const floatV t = (floatV)(r.t_min) + k, tp = (floatV)(r.t_min) + (k - (floatV)(1.0f));
+      const intV x = convert_intV(floor((floatV)(r.origin_x) + t * (floatV)(r.dir_x) + (floatV)(0.5f)));
+      const intV y = convert_intV(floor((floatV)(r.origin_y) + t * (floatV)(r.dir_y) + (floatV)(0.5f)));
+      const intV px = convert_intV(floor((floatV)(r.origin_x) + tp * (floatV)(r.dir_x) + (floatV)(0.5f)));
+      const intV py = convert_intV(floor((floatV)(r.origin_y) + tp * (floatV)(r.dir_y) + (floatV)(0.5f)));
+      const intV step = (intV)(k0) + vloadV(0, kLane);
+      const intV visit = (x >= 0) & (y >= 0) & (x < W) & (y < H) & (step < steps) &
+                         ~((step > 0) & (x == px) & (y == py));
+      if (!any(visit)) continue;
+      int xs[PIXELS_PER_ITEM], ys[PIXELS_PER_ITEM], vs[PIXELS_PER_ITEM];
+      vstoreV(x, 0, xs);
+      vstoreV(y, 0, ys);
+      vstoreV(visit, 0, vs);
+      for (int j = 0; j < PIXELS_PER_ITEM; ++j)
+        if (vs[j]) consider(index, edges, W, xs[j], ys[j], &r, ratio2, cos_max2, &n, &mean, &m2);
+    }
+#else
     int last_x = -1, last_y = -1;
-    for (int k = 0; k <= steps; ++k) {
+    for (int k = 0; k < steps; ++k) {
       const float t = r.t_min + (float)k;
       const int x = (int)floor(r.origin_x + t * r.dir_x + 0.5f);
       const int y = (int)floor(r.origin_y + t * r.dir_y + 0.5f);
@@ -19,12 +54,9 @@ __kernel void search_segments(__global const int* index, __global const EdgePixe
       if (x == last_x && y == last_y) continue;
       last_x = x;
       last_y = y;
-      const int e = index[y * W + x];
-      if (e < 0) continue;
-      const EdgePixel c = edges[e];
-      if (gradients_match(r.gx, r.gy, c.gx, c.gy, ratio2, cos_max2))
-        summary_add(&n, &mean, &m2, position_on_line(r.origin_x, r.origin_y, r.dir_x, r.dir_y, c.sx, c.sy, c.gx, c.gy));
+      consider(index, edges, W, x, y, &r, ratio2, cos_max2, &n, &mean, &m2);
     }
+#endif
   }
   SearchResult out;
   out.count = (int)n;

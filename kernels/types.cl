@@ -30,6 +30,8 @@ static inline int clamp_index(int v, int n) { return v < 0 ? 0 : (v >= n ? n - 1
 #define CAT_(a, b) a##b
 #define CAT(a, b) CAT_(a, b)
 #define intV CAT(int, PIXELS_PER_ITEM)
+#define floatV CAT(float, PIXELS_PER_ITEM)
+#define convert_floatV CAT(convert_float, PIXELS_PER_ITEM)
 #define ushortV CAT(ushort, PIXELS_PER_ITEM)
 #define ucharV CAT(uchar, PIXELS_PER_ITEM)
 #define vloadV CAT(vload, PIXELS_PER_ITEM)

@@ -105,7 +105,8 @@ class OpenClBackend final : public Backend {
     const int R = std::max(0, params.max_px);
     write("write edge map", mask_[0].at_least(c, pixels), pixels, mask.data);
     write("write edge index", index_.at_least(c, pixels * 4), pixels * 4, index.data);
-    run_1d(distance_columns_, W, mask_[0](), W, H, R * R, col_sq_.at_least(c, pixels * 4),
+    const int column_items = (W + p_.pixels_per_item - 1) / p_.pixels_per_item;
+    run_1d(distance_columns_, column_items, mask_[0](), W, H, R * R, col_sq_.at_least(c, pixels * 4),
            col_row_.at_least(c, pixels * 4));
     run_2d(distance_rows_, W, H, col_sq_(), col_row_(), index_(), W, H, R, squared_.at_least(c, pixels * 4),
            nearest_.at_least(c, pixels * 4));
