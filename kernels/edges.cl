@@ -116,45 +116,61 @@ __kernel void classify(__global const ushort* b0, __global const ushort* b1, int
 // set of candidates 8-connected to a strong one, whatever the order of work.
 #if HYSTERESIS_SERIAL
 // CPUs: one work-item a TILE_W x TILE_H tile floods it alone with a stack, in
-// place: a neighbour's border pixel read while its own work-item marks it is
-// either mark, both right, and a tile that added pixels has its neighbours
-// redone in the next pass (tile_dirty: 1 where a tile changed).
-__kernel void hysteresis_pass(__global const uchar* level, __global uchar* mask, int W, int H, __global int* changed,
-                              __global const int* dirty_in, __global int* dirty_out) {
+// place. The first pass floods each tile from its strong pixels; a later one
+// redoes a tile only when a tile of its 3x3 neighbourhood changed in the pass
+// before (tile_dirty: 1 where one did), from the candidates on its border
+// that now touch a mark outside it: inside, the tile was already closed. A
+// neighbour's border pixel read while its own work-item marks it is either
+// mark, both right: that neighbour is dirty, and the tile is redone.
+static inline void push_if_candidate(__global const uchar* level, __global uchar* mask, int W, int x, int y, int x0,
+                                     int y0, ushort* stack, int* top) {
+  if (mask[y * W + x] || !level[y * W + x]) return;
+  mask[y * W + x] = 255;
+  stack[(*top)++] = (ushort)((y - y0) * TILE_W + (x - x0));
+}
+
+__kernel void hysteresis_pass(__global const uchar* level, __global uchar* mask, int W, int H, int first_pass,
+                              __global int* changed, __global const int* dirty_in, __global int* dirty_out) {
   const int tiles_x = (W + TILE_W - 1) / TILE_W, tiles_y = (H + TILE_H - 1) / TILE_H;
   const int t = get_global_id(0);
   if (t >= tiles_x * tiles_y) return;
   const int tx = t % tiles_x, ty = t / tiles_x;
   const int x0 = tx * TILE_W, y0 = ty * TILE_H, x1 = min(W, x0 + TILE_W), y1 = min(H, y0 + TILE_H);
-  int dirty = 0;
-  for (int j = max(0, ty - 1); j <= min(tiles_y - 1, ty + 1); ++j)
+  int dirty = first_pass;
+  for (int j = max(0, ty - 1); j <= min(tiles_y - 1, ty + 1) && !first_pass; ++j)
     for (int i = max(0, tx - 1); i <= min(tiles_x - 1, tx + 1); ++i) dirty |= dirty_in[j * tiles_x + i];
-  int added = 0;
-  if (dirty) {
-    ushort stack[TILE_W * TILE_H];
-    int top = 0;
-    // Seeds: candidates with a marked neighbour.
+  if (!dirty) {
+    dirty_out[t] = 0;
+    return;
+  }
+  ushort stack[TILE_W * TILE_H];
+  int top = 0, added = 0;
+  if (first_pass) {
     for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x) {
-        if (mask[y * W + x] || !level[y * W + x]) continue;
-        int near = 0;
-        for (int v = max(0, y - 1); v <= min(H - 1, y + 1); ++v)
-          for (int u = max(0, x - 1); u <= min(W - 1, x + 1); ++u) near |= mask[v * W + u] != 0;
-        if (!near) continue;
-        mask[y * W + x] = 255;
-        stack[top++] = (ushort)((y - y0) * TILE_W + (x - x0));
-        ++added;
-        // Flood from it through the tile's candidates.
-        while (top > 0) {
-          const int k = stack[--top], px = x0 + k % TILE_W, py = y0 + k / TILE_W;
-          for (int v = max(y0, py - 1); v <= min(y1 - 1, py + 1); ++v)
-            for (int u = max(x0, px - 1); u <= min(x1 - 1, px + 1); ++u)
-              if (!mask[v * W + u] && level[v * W + u]) {
-                mask[v * W + u] = 255;
-                stack[top++] = (ushort)((v - y0) * TILE_W + (u - x0));
-                ++added;
-              }
-        }
+      for (int x = x0; x < x1; ++x)
+        if (mask[y * W + x]) stack[top++] = (ushort)((y - y0) * TILE_W + (x - x0));
+  }
+  // The border: candidates touching a mark outside the tile.
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; x += (y == y0 || y == y1 - 1) ? 1 : max(1, x1 - 1 - x0)) {
+      if (mask[y * W + x] || !level[y * W + x]) continue;
+      int near = 0;
+      for (int v = max(0, y - 1); v <= min(H - 1, y + 1); ++v)
+        for (int u = max(0, x - 1); u <= min(W - 1, x + 1); ++u)
+          near |= (u < x0 || u >= x1 || v < y0 || v >= y1) && mask[v * W + u];
+      if (!near) continue;
+      const int before = top;
+      push_if_candidate(level, mask, W, x, y, x0, y0, stack, &top);
+      added += top - before;
+    }
+  // Flood through the tile's candidates.
+  while (top > 0) {
+    const int k = stack[--top], px = x0 + k % TILE_W, py = y0 + k / TILE_W;
+    for (int v = max(y0, py - 1); v <= min(y1 - 1, py + 1); ++v)
+      for (int u = max(x0, px - 1); u <= min(x1 - 1, px + 1); ++u) {
+        const int before = top;
+        push_if_candidate(level, mask, W, u, v, x0, y0, stack, &top);
+        added += top - before;
       }
   }
   dirty_out[t] = added > 0;

@@ -215,11 +215,11 @@ class OpenClBackend final : public Backend {
     if (p_.serial_hysteresis) {  // in place, a work-group a tile so that the cores share them out
       const int tiles = ((W + p_.tile_w - 1) / p_.tile_w) * ((H + p_.tile_h - 1) / p_.tile_h);
       dirty_[0].at_least(c, tiles * 4), dirty_[1].at_least(c, tiles * 4);
-      queue_.enqueueFillBuffer(dirty_[0](), 1, 0, tiles * 4, nullptr, event("fill hysteresis tiles"));
       for (int pass = 0;; ++pass) {
         int grew = 0;
         write("write hysteresis flag", changed, 4, &zero);
-        set_args(hysteresis_.kernel, 0, level_(), mask_[0](), W, H, changed, dirty_[pass % 2](), dirty_[1 - pass % 2]());
+        set_args(hysteresis_.kernel, 0, level_(), mask_[0](), W, H, pass == 0 ? 1 : 0, changed, dirty_[pass % 2](),
+                 dirty_[1 - pass % 2]());
         queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, cl::NDRange(tiles), cl::NDRange(1), nullptr,
                                     event(hysteresis_.name));
         read("read hysteresis flag", changed, 4, &grew, CL_TRUE);
