@@ -4,44 +4,72 @@
 // except where a row is walked in order (counting and listing edges).
 // Build options: BLUR_SHIFT (2 * tap bits - blur bits), PIXELS_PER_ITEM, HYSTERESIS_SERIAL, TILE_W, TILE_H.
 
-// Rows of one Gaussian, replicated borders: at most 255 * 256.
-__kernel void blur_rows(__global const uchar* grey, int W, int H, __constant int* taps, int radius,
-                        __global int* rows) {
+// The two Gaussians of the DoG, rows first (replicated borders): a row sum
+// is at most 255 * 256, a ushort.
+static inline ushort row_sum(__global const uchar* row, int W, int x, __constant int* taps, int radius) {
+  int sum = 0;
+  for (int k = -radius; k <= radius; ++k) sum += taps[k + radius] * (int)row[clamp_index(x + k, W)];
+  return (ushort)sum;
+}
+
+__kernel void blur_rows(__global const uchar* grey, int W, int H, __constant int* taps0, int radius0,
+                        __constant int* taps1, int radius1, __global ushort* rows0, __global ushort* rows1) {
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
   if (x0 >= W || y >= H) return;
   __global const uchar* row = grey + y * W;
 #if PIXELS_PER_ITEM > 1
-  if (x0 >= radius && x0 + PIXELS_PER_ITEM + radius <= W) {
-    intV sum = (intV)(0);
-    for (int k = -radius; k <= radius; ++k) sum += taps[k + radius] * convert_intV(vloadV(0, row + x0 + k));
-    vstoreV(sum, 0, rows + y * W + x0);
+  const int reach = max(radius0, radius1);
+  if (x0 >= reach && x0 + PIXELS_PER_ITEM + reach <= W) {
+    intV sum0 = (intV)(0), sum1 = (intV)(0);
+    for (int k = -reach; k <= reach; ++k) {
+      const intV v = convert_intV(vloadV(0, row + x0 + k));
+      if (k >= -radius0 && k <= radius0) sum0 += taps0[k + radius0] * v;
+      if (k >= -radius1 && k <= radius1) sum1 += taps1[k + radius1] * v;
+    }
+    vstoreV(convert_ushortV(sum0), 0, rows0 + y * W + x0);
+    vstoreV(convert_ushortV(sum1), 0, rows1 + y * W + x0);
     return;
   }
 #endif
   for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x) {
-    int sum = 0;
-    for (int k = -radius; k <= radius; ++k) sum += taps[k + radius] * (int)row[clamp_index(x + k, W)];
-    rows[y * W + x] = sum;
+    rows0[y * W + x] = row_sum(row, W, x, taps0, radius0);
+    rows1[y * W + x] = row_sum(row, W, x, taps1, radius1);
   }
 }
 
 // Then columns, rounded half up to 1/16 grey level.
-__kernel void blur_columns(__global const int* rows, int W, int H, __constant int* taps, int radius,
-                           __global ushort* blurred) {
+static inline ushort column_sum(__global const ushort* rows, int W, int H, int x, int y, __constant int* taps,
+                                int radius) {
+  int sum = 0;
+  for (int k = -radius; k <= radius; ++k) sum += taps[k + radius] * (int)rows[clamp_index(y + k, H) * W + x];
+  return (ushort)((sum + (1 << (BLUR_SHIFT - 1))) >> BLUR_SHIFT);
+}
+
+#if PIXELS_PER_ITEM > 1
+static inline void column_sums(__global const ushort* rows, int W, int H, int x0, int y, __constant int* taps,
+                               int radius, __global ushort* blurred) {
+  intV sum = (intV)(0);
+  for (int k = -radius; k <= radius; ++k)
+    sum += taps[k + radius] * convert_intV(vloadV(0, rows + clamp_index(y + k, H) * W + x0));
+  vstoreV(convert_ushortV((sum + (1 << (BLUR_SHIFT - 1))) >> BLUR_SHIFT), 0, blurred + y * W + x0);
+}
+#endif
+
+__kernel void blur_columns(__global const ushort* rows0, __global const ushort* rows1, int W, int H,
+                           __constant int* taps0, int radius0, __constant int* taps1, int radius1,
+                           __global ushort* b0, __global ushort* b1) {
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
   if (x0 >= W || y >= H) return;
 #if PIXELS_PER_ITEM > 1
   if (x0 + PIXELS_PER_ITEM <= W) {
-    intV sum = (intV)(0);
-    for (int k = -radius; k <= radius; ++k) sum += taps[k + radius] * vloadV(0, rows + clamp_index(y + k, H) * W + x0);
-    vstoreV(convert_ushortV((sum + (1 << (BLUR_SHIFT - 1))) >> BLUR_SHIFT), 0, blurred + y * W + x0);
+    column_sums(rows0, W, H, x0, y, taps0, radius0, b0);
+    column_sums(rows1, W, H, x0, y, taps1, radius1, b1);
     return;
   }
 #endif
   for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x) {
-    int sum = 0;
-    for (int k = -radius; k <= radius; ++k) sum += taps[k + radius] * rows[clamp_index(y + k, H) * W + x];
-    blurred[y * W + x] = (ushort)((sum + (1 << (BLUR_SHIFT - 1))) >> BLUR_SHIFT);
+    b0[y * W + x] = column_sum(rows0, W, H, x, y, taps0, radius0);
+    b1[y * W + x] = column_sum(rows1, W, H, x, y, taps1, radius1);
   }
 }
 
@@ -261,6 +289,14 @@ __kernel void list_edges(__global const uchar* mask, __global const ushort* b0, 
   int n = offsets[y];
   const int up = clamp_index(y - 1, H) * W, down = clamp_index(y + 1, H) * W, row = y * W;
   for (int x = 0; x < W; ++x) {
+#if PIXELS_PER_ITEM > 1
+    // A vector of the row at a time while it holds no edge (most of a row).
+    if (x + PIXELS_PER_ITEM <= W && !any(convert_intV(vloadV(0, mask + row + x)) != 0)) {
+      vstoreV((intV)(-1), 0, index + row + x);
+      x += PIXELS_PER_ITEM - 1;
+      continue;
+    }
+#endif
     if (!mask[row + x]) {
       index[row + x] = -1;
       continue;

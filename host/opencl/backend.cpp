@@ -74,15 +74,14 @@ class OpenClBackend final : public Backend {
     const std::size_t pixels = grey.total();
     const cl::Context& c = p_.context;
     write("write image", grey_.at_least(c, pixels), pixels, grey.data);
-    blur(plan.taps0, taps0_, W, H, b0_.at_least(c, pixels * 2));
-    blur(plan.taps1, taps1_, W, H, b1_.at_least(c, pixels * 2));
+    blur(plan, W, H);
     run_2d(classify_, W, H, b0_(), b1_(), W, H, plan.high_sq, plan.low_sq, level_.at_least(c, pixels),
            mask_[0].at_least(c, pixels));
     mask_[1].at_least(c, pixels);
     cl::Buffer& mask = mask_[hysteresis(W, H)]();
-    run_1d(count_rows_, H, mask, level_(), W, H, row_edges_.at_least(c, H * 4), row_strong_.at_least(c, H * 4));
+    run_walks(count_rows_, H, mask, level_(), W, H, row_edges_.at_least(c, H * 4), row_strong_.at_least(c, H * 4));
     run_1d(row_offsets_, 1, row_edges_(), row_strong_(), H, offsets_.at_least(c, H * 4), totals_.at_least(c, 8));
-    run_1d(list_edges_, H, mask, b0_(), b1_(), W, H, offsets_(), static_cast<float>(EdgePlan::kGradientScale),
+    run_walks(list_edges_, H, mask, b0_(), b1_(), W, H, offsets_(), static_cast<float>(EdgePlan::kGradientScale),
            index_.at_least(c, pixels * 4), edge_list_.at_least(c, pixels * sizeof(EdgePixel)));
     int totals[2] = {0, 0};
     read("read edge count", totals_(), sizeof totals, totals, CL_TRUE);
@@ -106,7 +105,7 @@ class OpenClBackend final : public Backend {
     write("write edge map", mask_[0].at_least(c, pixels), pixels, mask.data);
     write("write edge index", index_.at_least(c, pixels * 4), pixels * 4, index.data);
     const int column_items = (W + p_.pixels_per_item - 1) / p_.pixels_per_item;
-    run_1d(distance_columns_, column_items, mask_[0](), W, H, R * R, col_sq_.at_least(c, pixels * 4),
+    run_walks(distance_columns_, column_items, mask_[0](), W, H, R * R, col_sq_.at_least(c, pixels * 4),
            col_row_.at_least(c, pixels * 4));
     run_2d(distance_rows_, W, H, col_sq_(), col_row_(), index_(), W, H, R, squared_.at_least(c, pixels * 4),
            nearest_.at_least(c, pixels * 4));
@@ -131,7 +130,7 @@ class OpenClBackend final : public Backend {
           target.edges.size() * sizeof(EdgePixel), target.edges.data());
     write("write requests", requests_.at_least(c, n * sizeof(SearchRequest)), n * sizeof(SearchRequest),
           requests.data());
-    run_1d_local(search_, static_cast<int>(n), getenv("XLOCAL") ? std::atoi(getenv("XLOCAL")) : p_.local_1d, index_(), edge_list_(), W, H, requests_(), static_cast<int>(n), check.ratio2(),
+    run_walks(search_, static_cast<int>(n), index_(), edge_list_(), W, H, requests_(), static_cast<int>(n), check.ratio2(),
            check.cos_max2(), results_.at_least(c, n * sizeof(SearchResult)));
     read("read results", results_(), n * sizeof(SearchResult), out.data(), CL_TRUE);
     settle();
@@ -169,11 +168,12 @@ class OpenClBackend final : public Backend {
     queue_.enqueueNDRangeKernel(k.kernel, cl::NullRange, cl::NDRange(round_up(n, p_.local_1d)),
                                 cl::NDRange(p_.local_1d), nullptr, event(k.name));
   }
+  // A kernel whose work-items each walk a row, a column or a segment.
   template <typename... Args>
-  void run_1d_local(Kernel& k, int n, std::size_t local, Args&&... args) {
+  void run_walks(Kernel& k, int n, Args&&... args) {
     set_args(k.kernel, 0, std::forward<Args>(args)...);
-    queue_.enqueueNDRangeKernel(k.kernel, cl::NullRange, cl::NDRange(round_up(n, local)), cl::NDRange(local), nullptr,
-                                event(k.name));
+    queue_.enqueueNDRangeKernel(k.kernel, cl::NullRange, cl::NDRange(round_up(n, p_.local_walk)),
+                                cl::NDRange(p_.local_walk), nullptr, event(k.name));
   }
   static void set_args(cl::Kernel&, int) {}
   template <typename T, typename... Rest>
@@ -193,17 +193,20 @@ class OpenClBackend final : public Backend {
     pending_.clear();
   }
 
-  // One Gaussian: its taps (written when they change), rows, then columns.
-  void blur(const std::vector<int>& taps, std::pair<Buffer, std::vector<int>>& kept, int W, int H, cl::Buffer& out) {
+  // The two Gaussians: their taps (written when they change), rows, then columns.
+  void blur(const EdgePlan& plan, int W, int H) {
     const cl::Context& c = p_.context;
-    if (kept.second != taps) {
-      kept.second = taps;
-      write("write taps", kept.first.at_least(c, taps.size() * 4), taps.size() * 4, kept.second.data());
-    }
-    const int radius = static_cast<int>(taps.size()) / 2;
+    for (const auto& [taps, kept] : {std::pair{&plan.taps0, &taps0_}, std::pair{&plan.taps1, &taps1_}})
+      if (kept->second != *taps) {
+        kept->second = *taps;
+        write("write taps", kept->first.at_least(c, taps->size() * 4), taps->size() * 4, kept->second.data());
+      }
+    const int r0 = static_cast<int>(plan.taps0.size()) / 2, r1 = static_cast<int>(plan.taps1.size()) / 2;
     const std::size_t pixels = static_cast<std::size_t>(W) * H;
-    run_2d(blur_rows_, W, H, grey_(), W, H, kept.first(), radius, rows_.at_least(c, pixels * 4));
-    run_2d(blur_columns_, W, H, rows_(), W, H, kept.first(), radius, out);
+    run_2d(blur_rows_, W, H, grey_(), W, H, taps0_.first(), r0, taps1_.first(), r1, rows_[0].at_least(c, pixels * 2),
+           rows_[1].at_least(c, pixels * 2));
+    run_2d(blur_columns_, W, H, rows_[0](), rows_[1](), W, H, taps0_.first(), r0, taps1_.first(), r1,
+           b0_.at_least(c, pixels * 2), b1_.at_least(c, pixels * 2));
   }
 
   // Passes until one adds nothing; returns which mask buffer holds the result.
@@ -245,7 +248,7 @@ class OpenClBackend final : public Backend {
   std::vector<DeviceTime> times_;
   Kernel blur_rows_, blur_columns_, classify_, hysteresis_, count_rows_, row_offsets_, list_edges_, distance_columns_,
       distance_rows_, search_;
-  Buffer grey_, rows_, b0_, b1_, level_, mask_[2], dirty_[2], changed_, row_edges_, row_strong_, offsets_, totals_, index_,
+  Buffer grey_, rows_[2], b0_, b1_, level_, mask_[2], dirty_[2], changed_, row_edges_, row_strong_, offsets_, totals_, index_,
       edge_list_, col_sq_, col_row_, squared_, nearest_, requests_, results_;
   std::pair<Buffer, std::vector<int>> taps0_, taps1_;
 };

@@ -29,6 +29,7 @@ void choose_launch_shapes(Program& p, bool cpu) {
   p.local_x = std::min<std::size_t>(32, std::min(d.max_work_group, d.max_item_sizes[0]));
   p.local_y = std::max<std::size_t>(1, std::min<std::size_t>({4, d.max_work_group / p.local_x, d.max_item_sizes[1]}));
   p.local_1d = std::min<std::size_t>(64, std::min(d.max_work_group, d.max_item_sizes[0]));
+  p.local_walk = cpu ? 1 : p.local_1d;
 }
 
 std::string options_for(const Program& p) {
