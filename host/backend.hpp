@@ -15,6 +15,8 @@ class Backend {
   virtual ~Backend() = default;
   virtual std::string name() const = 0;
   virtual std::string device() const { return "cpu"; }  // where it runs (an OpenCL device's name)
+  // Does it run threads of its own on the host's cores (OpenCL on a CPU device)?
+  virtual bool runs_own_cpu_threads() const { return false; }
 
   virtual void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) = 0;
   virtual void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out) = 0;

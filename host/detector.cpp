@@ -25,6 +25,7 @@ double aperture_factor(float gx, float gy, double dir_x, double dir_y, double mi
 Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geometry,
                    const std::optional<SonarRing>& sonar_ring)
     : config_(config), geometry_(geometry), backend_(make_backend(config.backend, config.opencl_device)),
+      glue_threads_(!backend_->runs_own_cpu_threads()),
       threshold_(config.edges, [&] {
         ThresholdControl c = config.threshold;
         c.target_edges = static_cast<int>(std::lround(c.target_edges * (double(geometry.width) * geometry.height / (640.0 * 480.0))));
@@ -40,7 +41,7 @@ void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& ed
   const double max_disparity = config_.max_disparity_at_640 * geometry_.width / 640.0;
   requests_.resize(edges.size());
   const int n = static_cast<int>(edges.size());
-#pragma omp parallel for schedule(static)  // each edge its own: results independent of the cores
+#pragma omp parallel for schedule(static) if (glue_threads_)  // each edge its own: results independent of the cores
   for (int i = 0; i < n; ++i) {
     SearchRequest& q = requests_[i];
     q.origin_x = edges[i].sx;
@@ -60,7 +61,7 @@ void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& ed
   }
   backend_->search(right, requests_, config_.search, results_);
   const double quantisation = config_.stereo_sigma_px * config_.stereo_sigma_px;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (glue_threads_)
   for (int i = 0; i < n; ++i) {
     const SearchResult& s = results_[i];
     if (s.count == 0) continue;
@@ -86,7 +87,7 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
   // run over the cores with results that do not depend on their number.
   requests_.resize(edges.size());
   const int n = static_cast<int>(edges.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (glue_threads_)
   for (int i = 0; i < n; ++i) {
     SearchRequest& q = requests_[i];
     q = SearchRequest{};
@@ -113,7 +114,7 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
   }
   backend_->search(earlier, requests_, config_.search, results_);
   const double quantisation = config_.temporal_sigma_px * config_.temporal_sigma_px;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (glue_threads_)
   for (int i = 0; i < n; ++i) {
     const SearchResult& r = results_[i];
     if (r.count == 0) continue;

@@ -122,6 +122,10 @@ class Detector {
   DetectorConfig config_;
   RectifiedGeometry geometry_;
   std::unique_ptr<Backend> backend_;
+  // The host's per-edge glue (requests, filter updates) over OpenMP's threads,
+  // unless the backend has threads of its own on these cores (PoCL): OpenMP's
+  // waiting threads would spin against them.
+  bool glue_threads_;
   EdgeThreshold threshold_;
   std::optional<SonarAlarm> sonar_;
   // The previous frame's edges and their depth state.

@@ -67,6 +67,7 @@ class OpenClBackend final : public Backend {
 
   std::string name() const override { return "opencl"; }
   std::string device() const override { return p_.device.platform_name + " / " + p_.device.name; }
+  bool runs_own_cpu_threads() const override { return p_.device.type == "CPU"; }
 
   void edges(const cv::Mat1b& grey_in, const EdgePlan& plan, EdgeMap& out) override {
     const cv::Mat1b grey = continuous(grey_in);
