@@ -100,7 +100,7 @@ bool load_config(const std::filesystem::path& file, DetectorConfig& config) {
   for (const auto& section : root) {
     const std::string name = section.first.as<std::string>();
     if (name == "mode" || name == "backend" || name == "device") {
-      const std::string v = section.second.as<std::string>();
+      const std::string v = section.second.IsNull() ? "" : section.second.as<std::string>();
       if (name == "mode") {
         if (v != "stereo" && v != "mono") throw InputError::at(file, line_of(section.second), "mode: stereo or mono");
         config.mode = v == "mono" ? Mode::mono : Mode::stereo;

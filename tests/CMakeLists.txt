@@ -44,3 +44,8 @@ add_test(NAME cli_bad_sensor_yaml_is_named
   COMMAND thinobs_cli sgbm ${CMAKE_CURRENT_SOURCE_DIR}/data/broken-sequence -o ${CMAKE_BINARY_DIR}/test-tmp/broken-out)
 set_tests_properties(cli_bad_sensor_yaml_is_named PROPERTIES
   PASS_REGULAR_EXPRESSION "error: .*broken-sequence/mav0/cam0/sensor.yaml:[0-9]+")
+
+# The OpenCL devices --device can name (PoCL's CPU device where tools/setup.sh installed it).
+add_test(NAME cli_devices COMMAND thinobs_cli devices)
+set_tests_properties(cli_devices PROPERTIES PASS_REGULAR_EXPRESSION "[0-9]+:[0-9]+  .*compute units"
+  ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")

@@ -44,6 +44,21 @@ TEST(Config, MistakesStopWithFileAndLine) {
   EXPECT_NE(error_of("labels:\n  t_th: two\n").find("bad.yaml:2"), std::string::npos);
   EXPECT_NE(error_of("lables:\n  t_th: 2\n").find("bad.yaml:1"), std::string::npos);
   EXPECT_NE(error_of("mode: sideways\n").find("bad.yaml:1"), std::string::npos);
+  EXPECT_NE(error_of("mode: mono\nbackend: cuda\n").find("bad.yaml:2: backend: simd, ref or opencl"), std::string::npos);
   EXPECT_NE(error_of("volume:\n  z_min: 2\n").find("z_min < z_max"), std::string::npos);
   EXPECT_NE(error_of("labels: [1, 2\n").find("bad.yaml:"), std::string::npos);
+}
+
+TEST(Config, TheBackendAndItsDeviceAreRead) {
+  const auto dir = test::scratch("config_backend");
+  test::write_file(dir / "cl.yaml", "backend: opencl\ndevice: \"0:0\"\n");
+  DetectorConfig c;
+  load_config(dir / "cl.yaml", c);
+  EXPECT_EQ(c.backend, "opencl");
+  EXPECT_EQ(c.opencl_device, "0:0");
+  test::write_file(dir / "again.yaml", config_yaml(c));  // and written out so that it reads back
+  DetectorConfig r;
+  load_config(dir / "again.yaml", r);
+  EXPECT_EQ(r.backend, "opencl");
+  EXPECT_EQ(r.opencl_device, "0:0");
 }
