@@ -265,28 +265,23 @@ __kernel void count_row_edges(__global const uchar* mask, __global const uchar* 
   row_strong[y] = strong;
 }
 
-// Where each row's edges start in the list; totals[0] edges, totals[1] strong ones. One work-item.
-__kernel void row_offsets(__global const int* row_edges, __global const int* row_strong, int H,
-                          __global int* offsets, __global int* totals) {
-  if (get_global_id(0) != 0) return;
-  int n = 0, strong = 0;
-  for (int y = 0; y < H; ++y) {
-    offsets[y] = n;
-    n += row_edges[y];
-    strong += row_strong[y];
-  }
-  totals[0] = n;
-  totals[1] = strong;
-}
-
 // The edge list and the index map, one work-item a row: the subpixel crossing
 // (host/stage_formulas.h) and the finer blur's gradient in grey levels / px.
+// A row's edges start after those of the rows above (a sum of a few hundred
+// counts); the last row writes totals: [0] edges, [1] strong ones.
 __kernel void list_edges(__global const uchar* mask, __global const ushort* b0, __global const ushort* b1, int W,
-                         int H, __global const int* offsets, float gradient_scale, __global int* index,
-                         __global EdgePixel* edges) {
+                         int H, __global const int* row_edges, __global const int* row_strong, float gradient_scale,
+                         __global int* index, __global EdgePixel* edges, __global int* totals) {
   const int y = get_global_id(0);
   if (y >= H) return;
-  int n = offsets[y];
+  int n = 0;
+  for (int j = 0; j < y; ++j) n += row_edges[j];
+  if (y == H - 1) {
+    int strong = 0;
+    for (int j = 0; j < H; ++j) strong += row_strong[j];
+    totals[0] = n + row_edges[y];
+    totals[1] = strong;
+  }
   const int up = clamp_index(y - 1, H) * W, down = clamp_index(y + 1, H) * W, row = y * W;
   for (int x = 0; x < W; ++x) {
 #if PIXELS_PER_ITEM > 1

@@ -57,7 +57,6 @@ class OpenClBackend final : public Backend {
         classify_(p.program, "classify"),
         hysteresis_(p.program, "hysteresis_pass"),
         count_rows_(p.program, "count_row_edges"),
-        row_offsets_(p.program, "row_offsets"),
         list_edges_(p.program, "list_edges"),
         distance_columns_(p.program, "distance_columns"),
         distance_rows_(p.program, "distance_rows"),
@@ -81,9 +80,9 @@ class OpenClBackend final : public Backend {
     mask_[1].at_least(c, pixels);
     cl::Buffer& mask = mask_[hysteresis(W, H)]();
     run_walks(count_rows_, H, mask, level_(), W, H, row_edges_.at_least(c, H * 4), row_strong_.at_least(c, H * 4));
-    run_1d(row_offsets_, 1, row_edges_(), row_strong_(), H, offsets_.at_least(c, H * 4), totals_.at_least(c, 8));
-    run_walks(list_edges_, H, mask, b0_(), b1_(), W, H, offsets_(), static_cast<float>(EdgePlan::kGradientScale),
-           index_.at_least(c, pixels * 4), edge_list_.at_least(c, pixels * sizeof(EdgePixel)));
+    run_walks(list_edges_, H, mask, b0_(), b1_(), W, H, row_edges_(), row_strong_(),
+              static_cast<float>(EdgePlan::kGradientScale), index_.at_least(c, pixels * 4),
+              edge_list_.at_least(c, pixels * sizeof(EdgePixel)), totals_.at_least(c, 8));
     int totals[2] = {0, 0};
     read("read edge count", totals_(), sizeof totals, totals, CL_TRUE);
     out.strong = totals[1];
@@ -247,9 +246,9 @@ class OpenClBackend final : public Backend {
   bool profile_;
   std::vector<std::pair<std::string, cl::Event>> pending_;
   std::vector<DeviceTime> times_;
-  Kernel blur_rows_, blur_columns_, classify_, hysteresis_, count_rows_, row_offsets_, list_edges_, distance_columns_,
+  Kernel blur_rows_, blur_columns_, classify_, hysteresis_, count_rows_, list_edges_, distance_columns_,
       distance_rows_, search_;
-  Buffer grey_, rows_[2], b0_, b1_, level_, mask_[2], dirty_[2], changed_, row_edges_, row_strong_, offsets_, totals_, index_,
+  Buffer grey_, rows_[2], b0_, b1_, level_, mask_[2], dirty_[2], changed_, row_edges_, row_strong_, totals_, index_,
       edge_list_, col_sq_, col_row_, squared_, nearest_, requests_, results_;
   std::pair<Buffer, std::vector<int>> taps0_, taps1_;
 };

@@ -26,8 +26,11 @@ void choose_launch_shapes(Program& p, bool cpu) {
   // The device's own vector width, a power of two OpenCL C has vectors of.
   p.pixels_per_item = 1;
   while (cpu && p.pixels_per_item < 16 && p.pixels_per_item * 2 <= d.native_int_width) p.pixels_per_item *= 2;
-  p.local_x = std::min<std::size_t>(32, std::min(d.max_work_group, d.max_item_sizes[0]));
-  p.local_y = std::max<std::size_t>(1, std::min<std::size_t>({4, d.max_work_group / p.local_x, d.max_item_sizes[1]}));
+  // A GPU: 32 pixels of a row by 4 rows. A CPU: 8 vectors by 8 rows, so that a
+  // row's few vectors are not rounded up to many idle work-items.
+  p.local_x = std::min<std::size_t>(cpu ? 8 : 32, std::min(d.max_work_group, d.max_item_sizes[0]));
+  p.local_y =
+      std::max<std::size_t>(1, std::min<std::size_t>({cpu ? 8u : 4u, d.max_work_group / p.local_x, d.max_item_sizes[1]}));
   p.local_1d = std::min<std::size_t>(64, std::min(d.max_work_group, d.max_item_sizes[0]));
   p.local_walk = cpu ? 1 : p.local_1d;
 }
