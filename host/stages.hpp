@@ -70,6 +70,10 @@ struct EdgeMap {
   cv::Mat1i index;               // index into `edges` on an edge, -1 elsewhere
   std::vector<EdgePixel> edges;  // in raster order (y, then x)
   int strong = 0;                // how many of them passed the high threshold
+  // Non-zero: the backend that made this map keeps it on its device under
+  // this tag (the OpenCL backend, so that the distance transform and the
+  // searches need not upload it again). Code that changes a map by hand sets it to 0.
+  std::uint64_t device_tag = 0;
 };
 
 // Do two gradients point the same way, within an angle (under 90 degrees) whose

@@ -32,6 +32,7 @@ cv::Mat1w blur(const cv::Mat1b& grey, const std::vector<int>& taps) {
 }
 
 void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) {
+  out.device_tag = 0;  // made here, on no device
   const int W = grey.cols, H = grey.rows;
   const cv::Mat1w b0 = blur(grey, plan.taps0), b1 = blur(grey, plan.taps1);
   cv::Mat1i dog(H, W);

@@ -77,6 +77,7 @@ V level_of(V d, V left, V right, V up, V down, V gx, V gy, V high, V low, Abs ab
 }  // namespace
 
 void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorkspace& ws) {
+  out.device_tag = 0;  // made here, on no device
   const int W = grey.cols, H = grey.rows, S = W + 2;
   const int r0 = static_cast<int>(plan.taps0.size()) / 2, r1 = static_cast<int>(plan.taps1.size()) / 2, rmax = std::max(r0, r1);
   const int threads = omp_get_max_threads();

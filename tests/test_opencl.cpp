@@ -124,3 +124,33 @@ TEST(OpenCl, TheKernelsShapedForAGpuEqualTheReferenceToo) {
             << size_of(img) << " request " << i;
     }
 }
+
+TEST(OpenCl, MapsKeptOnTheDeviceGiveWhatTheirHostCopiesGive) {
+  // Maps the backend made stay on its device (12 of them): the distance
+  // transform and the searches read them there. More maps than that, and one
+  // changed by hand (its device tag reset), must read the host's copy.
+  const auto ref = make_backend("ref"), cl = make_opencl_backend("");
+  std::vector<EdgeMap> maps(14);
+  for (std::size_t k = 0; k < maps.size(); ++k) {
+    cl->edges(random_image(160 + static_cast<int>(k), 120, 30 + static_cast<unsigned>(k)), edge_plan({}), maps[k]);
+    EXPECT_NE(maps[k].device_tag, 0u);
+  }
+  // Changed by hand, its size and ends kept: every other edge's gradient turned round.
+  for (std::size_t i = 1; i + 1 < maps[3].edges.size(); ++i) maps[3].edges[i].gx *= -1, maps[3].edges[i].gy *= -1;
+  maps[3].device_tag = 0;
+  std::mt19937 rng(9);
+  for (std::size_t k = 0; k < maps.size(); ++k) {
+    EdgeMap& m = maps[k];
+    DistanceField a, b;
+    ref->distance(m, {}, a);
+    cl->distance(m, {}, b);
+    EXPECT_EQ(cv::countNonZero(a.nearest != b.nearest), 0) << "map " << k;
+    const std::vector<SearchRequest> requests = random_requests(m, 300, rng);
+    std::vector<SearchResult> ra, rb;
+    ref->search(m, requests, {}, ra);
+    cl->search(m, requests, {}, rb);
+    for (std::size_t i = 0; i < ra.size(); ++i)
+      ASSERT_TRUE(ra[i].count == rb[i].count && ra[i].mean_t == rb[i].mean_t && ra[i].variance == rb[i].variance)
+          << "map " << k << " request " << i;
+  }
+}

@@ -7,6 +7,9 @@
 #include "host/opencl/backend.hpp"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
+#include <cstring>
 #include <cstddef>
 #include <cstdlib>
 #include <utility>
@@ -73,41 +76,44 @@ class OpenClBackend final : public Backend {
     const int W = grey.cols, H = grey.rows;
     const std::size_t pixels = grey.total();
     const cl::Context& c = p_.context;
+    DeviceMap& map = least_recently_used();
+    map.tag = 0;  // its old map is gone from here on
     write("write image", grey_.at_least(c, pixels), pixels, grey.data);
     blur(plan, W, H);
     run_2d(classify_, W, H, b0_(), b1_(), W, H, plan.high_sq, plan.low_sq, level_.at_least(c, pixels),
-           mask_[0].at_least(c, pixels));
-    mask_[1].at_least(c, pixels);
-    cl::Buffer& mask = mask_[hysteresis(W, H)]();
+           map.mask.at_least(c, pixels));
+    if (hysteresis(W, H, map.mask, mask_scratch_.at_least(c, pixels)) != &map.mask) std::swap(map.mask, mask_scratch_);
+    cl::Buffer& mask = map.mask();
     run_walks(count_rows_, H, mask, level_(), W, H, row_edges_.at_least(c, H * 4), row_strong_.at_least(c, H * 4));
     run_walks(list_edges_, H, mask, b0_(), b1_(), W, H, row_edges_(), row_strong_(),
-              static_cast<float>(EdgePlan::kGradientScale), index_.at_least(c, pixels * 4),
-              edge_list_.at_least(c, pixels * sizeof(EdgePixel)), totals_.at_least(c, 8));
+              static_cast<float>(EdgePlan::kGradientScale), map.index.at_least(c, pixels * 4),
+              edge_scratch_.at_least(c, pixels * sizeof(EdgePixel)), totals_.at_least(c, 8));
     int totals[2] = {0, 0};
     read("read edge count", totals_(), sizeof totals, totals, CL_TRUE);
+    const std::size_t n = static_cast<std::size_t>(totals[0]), bytes = n * sizeof(EdgePixel);
     out.strong = totals[1];
-    out.edges.resize(static_cast<std::size_t>(totals[0]));
+    out.edges.resize(n);
     out.mask.create(H, W);
     out.index.create(H, W);
-    read("read edge list", edge_list_(), out.edges.size() * sizeof(EdgePixel), out.edges.data());
+    // The map keeps an edge list of its own size; the list kernel's buffer holds a whole image's worth.
+    if (bytes) queue_.enqueueCopyBuffer(edge_scratch_(), map.edges.at_least(c, bytes), 0, 0, bytes, nullptr, event("copy edge list"));
+    read("read edge list", edge_scratch_(), bytes, out.edges.data());
     read("read edge map", mask, pixels, out.mask.data);
-    read("read edge index", index_(), pixels * 4, out.index.data, CL_TRUE);
+    read("read edge index", map.index(), pixels * 4, out.index.data, CL_TRUE);
     settle();
+    keep(map, out);
   }
 
   void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out) override {
-    const cv::Mat1b mask = continuous(edges.mask);
-    const cv::Mat1i index = continuous(edges.index);
-    const int W = mask.cols, H = mask.rows;
-    const std::size_t pixels = mask.total();
+    const int W = edges.mask.cols, H = edges.mask.rows;
+    const std::size_t pixels = edges.mask.total();
     const cl::Context& c = p_.context;
     const int R = std::max(0, params.max_px);
-    write("write edge map", mask_[0].at_least(c, pixels), pixels, mask.data);
-    write("write edge index", index_.at_least(c, pixels * 4), pixels * 4, index.data);
+    DeviceMap& map = on_device(edges);
     const int column_items = (W + p_.pixels_per_item - 1) / p_.pixels_per_item;
-    run_walks(distance_columns_, column_items, mask_[0](), W, H, R * R, col_sq_.at_least(c, pixels * 4),
-           col_row_.at_least(c, pixels * 4));
-    run_2d(distance_rows_, W, H, col_sq_(), col_row_(), index_(), W, H, R, squared_.at_least(c, pixels * 4),
+    run_walks(distance_columns_, column_items, map.mask(), W, H, R * R, col_sq_.at_least(c, pixels * 4),
+              col_row_.at_least(c, pixels * 4));
+    run_2d(distance_rows_, W, H, col_sq_(), col_row_(), map.index(), W, H, R, squared_.at_least(c, pixels * 4),
            nearest_.at_least(c, pixels * 4));
     out.squared.create(H, W);
     out.nearest.create(H, W);
@@ -120,18 +126,15 @@ class OpenClBackend final : public Backend {
               std::vector<SearchResult>& out) override {
     out.resize(requests.size());
     if (requests.empty()) return;
-    const cv::Mat1i index = continuous(target.index);
-    const int W = index.cols, H = index.rows;
-    const std::size_t pixels = index.total(), n = requests.size();
+    const int W = target.index.cols, H = target.index.rows;
+    const std::size_t n = requests.size();
     const cl::Context& c = p_.context;
     const ref::CandidateCheck check(params);
-    write("write edge index", index_.at_least(c, pixels * 4), pixels * 4, index.data);
-    write("write edge list", edge_list_.at_least(c, target.edges.size() * sizeof(EdgePixel)),
-          target.edges.size() * sizeof(EdgePixel), target.edges.data());
+    DeviceMap& map = on_device(target);
     write("write requests", requests_.at_least(c, n * sizeof(SearchRequest)), n * sizeof(SearchRequest),
           requests.data());
-    run_walks(search_, static_cast<int>(n), index_(), edge_list_(), W, H, requests_(), static_cast<int>(n), check.ratio2(),
-           check.cos_max2(), results_.at_least(c, n * sizeof(SearchResult)));
+    run_walks(search_, static_cast<int>(n), map.index(), map.edges(), W, H, requests_(), static_cast<int>(n),
+              check.ratio2(), check.cos_max2(), results_.at_least(c, n * sizeof(SearchResult)));
     read("read results", results_(), n * sizeof(SearchResult), out.data(), CL_TRUE);
     settle();
   }
@@ -193,6 +196,53 @@ class OpenClBackend final : public Backend {
     pending_.clear();
   }
 
+  // An edge map on the device: its mask, index and list, and what identifies
+  // the host map it is a copy of.
+  struct DeviceMap {
+    std::uint64_t tag = 0, last_used = 0;
+    int W = 0, H = 0;
+    std::size_t n = 0;
+    EdgePixel first{}, last{};
+    Buffer mask, index, edges;
+  };
+
+  // The maps edges() made stay on the device, the least recently used making
+  // room: the distance transform and the searches (into the right view and
+  // earlier frames) then upload nothing.
+  DeviceMap& least_recently_used() {
+    return *std::min_element(resident_.begin(), resident_.end(),
+                             [](const DeviceMap& a, const DeviceMap& b) { return a.last_used < b.last_used; });
+  }
+  void keep(DeviceMap& map, EdgeMap& out) {
+    static std::atomic<std::uint64_t> tags{0};  // unique in the process, whichever backend made the map
+    map.tag = out.device_tag = ++tags;
+    map.last_used = ++uses_;
+    map.W = out.mask.cols, map.H = out.mask.rows, map.n = out.edges.size();
+    if (map.n) map.first = out.edges.front(), map.last = out.edges.back();
+  }
+  static bool same_pixel(const EdgePixel& a, const EdgePixel& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+  // The device copy of a host map: kept when its tag, size and ends agree
+  // (a map changed by hand without resetting its tag is caught most of the
+  // time by its size or ends), else uploaded into a map that is not kept.
+  DeviceMap& on_device(const EdgeMap& m) {
+    for (DeviceMap& d : resident_)
+      if (m.device_tag != 0 && d.tag == m.device_tag && d.W == m.mask.cols && d.H == m.mask.rows && d.n == m.edges.size() &&
+          (d.n == 0 || (same_pixel(d.first, m.edges.front()) && same_pixel(d.last, m.edges.back())))) {
+        d.last_used = ++uses_;
+        return d;
+      }
+    const cl::Context& c = p_.context;
+    const cv::Mat1b mask = continuous(m.mask);
+    const cv::Mat1i index = continuous(m.index);
+    const std::size_t pixels = mask.total(), bytes = m.edges.size() * sizeof(EdgePixel);
+    write("write edge map", uploaded_.mask.at_least(c, pixels), pixels, mask.data);
+    write("write edge index", uploaded_.index.at_least(c, pixels * 4), pixels * 4, index.data);
+    write("write edge list", uploaded_.edges.at_least(c, bytes), bytes, m.edges.data());
+    queue_.finish();  // the host map may change once this returns
+    return uploaded_;
+  }
+
   // The two Gaussians: their taps (written when they change), rows, then columns.
   void blur(const EdgePlan& plan, int W, int H) {
     const cl::Context& c = p_.context;
@@ -209,35 +259,38 @@ class OpenClBackend final : public Backend {
            b0_.at_least(c, pixels * 2), b1_.at_least(c, pixels * 2));
   }
 
-  // Passes until one adds nothing; returns which mask buffer holds the result.
-  int hysteresis(int W, int H) {
+  // Passes until one adds nothing, from the initial mask in `mask`; returns
+  // the buffer that holds the result (`mask`, or `scratch` when the passes
+  // go back and forth between the two).
+  Buffer* hysteresis(int W, int H, Buffer& mask, cl::Buffer& scratch) {
     const cl::Context& c = p_.context;
     cl::Buffer& changed = changed_.at_least(c, 4);
     const int zero = 0;
-    int in = 0;
     if (p_.serial_hysteresis) {  // in place, a work-group a tile so that the cores share them out
       const int tiles = ((W + p_.tile_w - 1) / p_.tile_w) * ((H + p_.tile_h - 1) / p_.tile_h);
       dirty_[0].at_least(c, tiles * 4), dirty_[1].at_least(c, tiles * 4);
       for (int pass = 0;; ++pass) {
         int grew = 0;
         write("write hysteresis flag", changed, 4, &zero);
-        set_args(hysteresis_.kernel, 0, level_(), mask_[0](), W, H, pass == 0 ? 1 : 0, changed, dirty_[pass % 2](),
+        set_args(hysteresis_.kernel, 0, level_(), mask(), W, H, pass == 0 ? 1 : 0, changed, dirty_[pass % 2](),
                  dirty_[1 - pass % 2]());
         queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, cl::NDRange(tiles), cl::NDRange(1), nullptr,
                                     event(hysteresis_.name));
         read("read hysteresis flag", changed, 4, &grew, CL_TRUE);
-        if (!grew) return 0;
+        if (!grew) return &mask;
       }
     }
     const cl::NDRange global(round_up(W, p_.tile_w), round_up(H, p_.tile_h)), local(p_.tile_w, p_.tile_h);
+    cl::Buffer* from = &mask();
+    cl::Buffer* to = &scratch;
     for (;;) {
       int grew = 0;
       write("write hysteresis flag", changed, 4, &zero);
-      set_args(hysteresis_.kernel, 0, level_(), mask_[in](), W, H, mask_[1 - in](), changed);
+      set_args(hysteresis_.kernel, 0, level_(), *from, W, H, *to, changed);
       queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, global, local, nullptr, event(hysteresis_.name));
       read("read hysteresis flag", changed, 4, &grew, CL_TRUE);
-      in = 1 - in;
-      if (!grew) return in;
+      std::swap(from, to);
+      if (!grew) return from == &mask() ? &mask : nullptr;
     }
   }
 
@@ -248,8 +301,12 @@ class OpenClBackend final : public Backend {
   std::vector<DeviceTime> times_;
   Kernel blur_rows_, blur_columns_, classify_, hysteresis_, count_rows_, list_edges_, distance_columns_,
       distance_rows_, search_;
-  Buffer grey_, rows_[2], b0_, b1_, level_, mask_[2], dirty_[2], changed_, row_edges_, row_strong_, totals_, index_,
-      edge_list_, col_sq_, col_row_, squared_, nearest_, requests_, results_;
+  Buffer grey_, rows_[2], b0_, b1_, level_, mask_scratch_, dirty_[2], changed_, row_edges_, row_strong_, totals_,
+      edge_scratch_, col_sq_, col_row_, squared_, nearest_, requests_, results_;
+  // Enough for the detector's maps: both views and the earlier frames the temporal search looks into.
+  std::array<DeviceMap, 12> resident_;
+  DeviceMap uploaded_;
+  std::uint64_t uses_ = 0;
   std::pair<Buffer, std::vector<int>> taps0_, taps1_;
 };
 
