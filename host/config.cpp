@@ -64,6 +64,7 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"mono", "effective_edges", &c.mono_effective_edges, "tracker.effective_edges in mono: the odometry carries the translation, the edges correct the rotation"},
       {"mono", "temporal_frames", &c.mono_temporal_frames, "the temporal search looks this many frames back (stereo: mapping.temporal_frames)"},
       {"mono", "depth_sigma_th", &c.mono_depth_sigma_th, "m: labels.depth_sigma_th in mono (one camera's depths err more)"},
+      {"mono", "t_th", &c.mono_t_th, "labels.t_th in mono (its depths build up over frames)"},
       {"labels", "depth_sigma_th", &c.labels.depth_sigma_th, "m: an obstacle edge's depth sigma (sigma_rho / rho^2) is below this"},
       {"labels", "t_th", &c.labels.t_th, "an obstacle edge was matched in more frames than this"},
       {"labels", "cnt_l", &c.labels.cnt_l, "filter small components only from this many obstacle edges"},

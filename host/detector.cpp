@@ -292,7 +292,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
       which.push_back(i);
     }
   LabelParams label_params = config_.labels;
-  if (config_.mode == Mode::mono) label_params.depth_sigma_th = config_.mono_depth_sigma_th;
+  if (config_.mode == Mode::mono) label_params.depth_sigma_th = config_.mono_depth_sigma_th, label_params.t_th = config_.mono_t_th;
   std::vector<bool>& obstacle = obstacle_;
   label_obstacles(label_in, geometry_, config_.volume, label_params, obstacle);
   double nearest = 1e30;

@@ -53,6 +53,9 @@ struct DetectorConfig {
   // (obstacle median error 16 px against stereo's 1.3), so it asks for more
   // certainty (RESULTS.md: at 0.11 m, false alarms 14 -> 20 %).
   double mono_depth_sigma_th = 0.05;
+  // Mono: labels.t_th in mono. Its depth grows from parallax frame by frame:
+  // one frame sooner raised its false alarms 14 -> 17 % (RESULTS.md).
+  int mono_t_th = 2;
   // Stereo: the temporal search looks this many frames back (the paper: 1).
   // Edges along the baseline get their depth from it alone, and forward
   // motion gives them little parallax per frame; 4 frames at 20 Hz are 0.2 s

@@ -19,7 +19,10 @@ namespace thinobs {
 
 struct LabelParams {
   double depth_sigma_th = 0.11;  // [m]: standard deviation of the depth (sigma_rho / rho^2)
-  int t_th = 2;            // frames an edge must have been matched in (more than this)
+  // Frames an edge must have been matched in (more than this). Stereo: 1, a
+  // label the frame after an edge's first match; each frame's stereo match
+  // measures its depth on its own (mono: DetectorConfig::mono_t_th).
+  int t_th = 1;
   int cnt_l = 20, cnt_h = 4000;  // filter small components only between these counts
   int n_t = 4;             // neighbourhood: L1 distance under n_t, on an image shrunk by n_t
   int min_component = 12;  // obstacle pixels a component needs to stay

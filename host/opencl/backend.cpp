@@ -1,9 +1,10 @@
 // The host glue of the OpenCL kernels: buffers made once for an image size and
 // reused, the stages enqueued in order on one in-order queue, outputs read
-// back into the host's EdgeMap, DistanceField and SearchResult. The inputs a
-// stage takes from the host (an edge map, requests) are written for each call:
-// the interface hands the backend host data, and on PoCL's CPU device a write
-// is a copy in the same memory.
+// back into the host's EdgeMap, DistanceField and SearchResult. The edge maps
+// it made stay on the device (DeviceMap), so that the distance transform and
+// the searches upload only their requests; a map from elsewhere is uploaded.
+// Every stage ends with a blocking read: the host memory that non-blocking
+// writes read from outlives them.
 #include "host/opencl/backend.hpp"
 
 #include <algorithm>
@@ -151,8 +152,8 @@ class OpenClBackend final : public Backend {
     pending_.emplace_back(what, cl::Event());
     return &pending_.back().second;
   }
-  void write(const std::string& what, cl::Buffer& b, std::size_t bytes, const void* data) {
-    if (bytes) queue_.enqueueWriteBuffer(b, CL_FALSE, 0, bytes, data, nullptr, event(what));
+  void write(const std::string& what, cl::Buffer& b, std::size_t bytes, const void* data, cl_bool blocking = CL_FALSE) {
+    if (bytes) queue_.enqueueWriteBuffer(b, blocking, 0, bytes, data, nullptr, event(what));
   }
   void read(const std::string& what, cl::Buffer& b, std::size_t bytes, void* data, cl_bool blocking = CL_FALSE) {
     if (bytes) queue_.enqueueReadBuffer(b, blocking, 0, bytes, data, nullptr, event(what));
@@ -208,7 +209,7 @@ class OpenClBackend final : public Backend {
 
   // The maps edges() made stay on the device, the least recently used making
   // room: the distance transform and the searches (into the right view and
-  // earlier frames) then upload nothing.
+  // earlier frames) then upload no map.
   DeviceMap& least_recently_used() {
     return *std::min_element(resident_.begin(), resident_.end(),
                              [](const DeviceMap& a, const DeviceMap& b) { return a.last_used < b.last_used; });
@@ -238,8 +239,8 @@ class OpenClBackend final : public Backend {
     const std::size_t pixels = mask.total(), bytes = m.edges.size() * sizeof(EdgePixel);
     write("write edge map", uploaded_.mask.at_least(c, pixels), pixels, mask.data);
     write("write edge index", uploaded_.index.at_least(c, pixels * 4), pixels * 4, index.data);
-    write("write edge list", uploaded_.edges.at_least(c, bytes), bytes, m.edges.data());
-    queue_.finish();  // the host map may change once this returns
+    // Blocking: mask and index may be copies that end with this function.
+    write("write edge list", uploaded_.edges.at_least(c, bytes), bytes, m.edges.data(), CL_TRUE);
     return uploaded_;
   }
 
