@@ -1,7 +1,8 @@
 // Stage 1, edges (ref/edges.cpp is the meaning): integer Gaussian blurs, DoG
 // zero crossings with the gradient's thresholds, hysteresis by tiles repeated
-// until stable, and the edge list in raster order. One work-item a pixel
-// except where a row is walked in order (counting and listing edges).
+// until stable, and the edge list in raster order. A work-item takes a pixel,
+// or PIXELS_PER_ITEM of a row as one vector, except where a row is walked in
+// order (counting and listing edges) or a tile flooded (hysteresis on a CPU).
 // Build options: BLUR_SHIFT (2 * tap bits - blur bits), PIXELS_PER_ITEM, HYSTERESIS_SERIAL, TILE_W, TILE_H.
 
 // The two Gaussians of the DoG, rows first (replicated borders): a row sum
