@@ -22,7 +22,7 @@ namespace thinobs {
 
 namespace {
 
-// The kernels' structs (kernels/types.cl) are these, field for field.
+// The kernels' structs (kernels/types.h) are these, field for field.
 static_assert(sizeof(EdgePixel) == 28 && offsetof(EdgePixel, sx) == 8 && offsetof(EdgePixel, magnitude) == 24);
 static_assert(sizeof(SearchRequest) == 32 && offsetof(SearchRequest, t_min) == 16 && offsetof(SearchRequest, gy) == 28);
 static_assert(sizeof(SearchResult) == 12 && offsetof(SearchResult, variance) == 8);

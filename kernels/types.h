@@ -1,3 +1,5 @@
+// OpenCL C, not C++: the declarations the kernels share (the build puts it
+// after host/stage_formulas.h and before the stages).
 // The data the kernels share with the host: the layouts of host/stages.hpp's
 // EdgePixel, SearchRequest and SearchResult (all 4-byte fields, no padding;
 // host/opencl/backend.cpp asserts the sizes and offsets on its side).
