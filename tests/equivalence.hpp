@@ -102,6 +102,20 @@ inline std::vector<SearchRequest> random_requests(const EdgeMap& target, int n, 
   return requests;
 }
 
+// Two backends' searches of the same requests into the same map, result for
+// result; `first` gets the first backend's results.
+inline void expect_same_search(Backend& a, Backend& b, const EdgeMap& target, const std::vector<SearchRequest>& requests,
+                               const std::string& what, std::vector<SearchResult>& first) {
+  std::vector<SearchResult> second;
+  a.search(target, requests, {}, first);
+  b.search(target, requests, {}, second);
+  ASSERT_EQ(first.size(), second.size()) << what;
+  for (std::size_t i = 0; i < first.size(); ++i)
+    ASSERT_TRUE(first[i].count == second[i].count && first[i].mean_t == second[i].mean_t &&
+                first[i].variance == second[i].variance)
+        << what << " request " << i << ": " << first[i].count << " / " << second[i].count << " candidates";
+}
+
 // The whole detector on `backend` against ref, frame by frame: the same alarms,
 // obstacle-edge counts and disparities (and the run really was on `backend`).
 inline void expect_same_runs(const std::string& backend, const std::filesystem::path& seq_dir, const std::string& name,

@@ -89,17 +89,10 @@ TEST_P(Equivalence, SearchEqualsTheReference) {
     EdgeMap target;
     ref_->edges(img, edge_plan({}), target);
     if (target.edges.empty()) continue;
-    const std::vector<SearchRequest> requests = random_requests(target, 3000, rng);
-    std::vector<SearchResult> a, b;
-    ref_->search(target, requests, {}, a);
-    tested_->search(target, requests, {}, b);
-    ASSERT_EQ(a.size(), b.size());
+    std::vector<SearchResult> a;
+    expect_same_search(*ref_, *tested_, target, random_requests(target, 3000, rng), size_of(img), a);
     int with_candidates = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      ASSERT_TRUE(a[i].count == b[i].count && a[i].mean_t == b[i].mean_t && a[i].variance == b[i].variance)
-          << size_of(img) << " request " << i << ": " << a[i].count << " / " << b[i].count << " candidates";
-      with_candidates += a[i].count > 0;
-    }
+    for (const SearchResult& r : a) with_candidates += r.count > 0;
     if (img.total() > 10000) {
       EXPECT_GT(with_candidates, 300) << size_of(img);
     }

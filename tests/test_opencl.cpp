@@ -115,13 +115,8 @@ TEST(OpenCl, TheKernelsShapedForAGpuEqualTheReferenceToo) {
       EXPECT_EQ(cv::countNonZero(da.squared != db.squared), 0) << size_of(img);
       EXPECT_EQ(cv::countNonZero(da.nearest != db.nearest), 0) << size_of(img);
       if (a.edges.empty()) continue;
-      const std::vector<SearchRequest> requests = random_requests(a, 500, rng);
-      std::vector<SearchResult> ra, rb;
-      ref->search(a, requests, {}, ra);
-      gpu->search(a, requests, {}, rb);
-      for (std::size_t i = 0; i < ra.size(); ++i)
-        ASSERT_TRUE(ra[i].count == rb[i].count && ra[i].mean_t == rb[i].mean_t && ra[i].variance == rb[i].variance)
-            << size_of(img) << " request " << i;
+      std::vector<SearchResult> results;
+      expect_same_search(*ref, *gpu, a, random_requests(a, 500, rng), size_of(img) + " gpu shape", results);
     }
 }
 
@@ -145,12 +140,7 @@ TEST(OpenCl, MapsKeptOnTheDeviceGiveWhatTheirHostCopiesGive) {
     ref->distance(m, {}, a);
     cl->distance(m, {}, b);
     EXPECT_EQ(cv::countNonZero(a.nearest != b.nearest), 0) << "map " << k;
-    const std::vector<SearchRequest> requests = random_requests(m, 300, rng);
-    std::vector<SearchResult> ra, rb;
-    ref->search(m, requests, {}, ra);
-    cl->search(m, requests, {}, rb);
-    for (std::size_t i = 0; i < ra.size(); ++i)
-      ASSERT_TRUE(ra[i].count == rb[i].count && ra[i].mean_t == rb[i].mean_t && ra[i].variance == rb[i].variance)
-          << "map " << k << " request " << i;
+    std::vector<SearchResult> results;
+    expect_same_search(*ref, *cl, m, random_requests(m, 300, rng), "map " + std::to_string(k), results);
   }
 }
