@@ -67,7 +67,8 @@ std::vector<DeviceInfo> list_devices() {
 std::string describe(const DeviceInfo& d) {
   std::ostringstream s;
   s << d.platform << ":" << d.index << "  " << d.platform_name << " / " << d.name << "  (" << d.type << ", "
-    << d.version << ", " << d.compute_units << " compute units, work-groups up to " << d.max_work_group
+    << d.version << ", " << d.compute_units << " compute units, work-groups up to " << d.max_work_group << ", "
+    << d.native_int_width << " int lanes"
     << ", correctly rounded divide and sqrt: " << (d.correctly_rounded ? "yes" : "no") << ")";
   return s.str();
 }
