@@ -144,3 +144,14 @@ TEST(OpenCl, MapsKeptOnTheDeviceGiveWhatTheirHostCopiesGive) {
     expect_same_search(*ref, *cl, m, random_requests(m, 300, rng), "map " + std::to_string(k), results);
   }
 }
+
+TEST(OpenCl, AnEmptyImageGivesEmptyOutputs) {
+  const auto cl = make_opencl_backend("");
+  EdgeMap e;
+  cl->edges(cv::Mat1b(), edge_plan({}), e);
+  EXPECT_TRUE(e.edges.empty());
+  EXPECT_EQ(e.mask.total(), 0u);
+  DistanceField d;
+  cl->distance(e, {}, d);
+  EXPECT_EQ(d.nearest.total(), 0u);
+}

@@ -77,6 +77,10 @@ class OpenClBackend final : public Backend {
     const int W = grey.cols, H = grey.rows;
     const std::size_t pixels = grey.total();
     const cl::Context& c = p_.context;
+    if (pixels == 0) {  // no work-items to launch
+      out.mask.create(H, W), out.index.create(H, W), out.edges.clear(), out.strong = 0, out.device_tag = 0;
+      return;
+    }
     DeviceMap& map = least_recently_used();
     map.tag = 0;  // its old map is gone from here on
     write("write image", grey_.at_least(c, pixels), pixels, grey.data);
@@ -110,14 +114,15 @@ class OpenClBackend final : public Backend {
     const std::size_t pixels = edges.mask.total();
     const cl::Context& c = p_.context;
     const int R = std::max(0, params.max_px);
+    out.squared.create(H, W);
+    out.nearest.create(H, W);
+    if (pixels == 0) return;
     DeviceMap& map = on_device(edges);
     const int column_items = (W + p_.pixels_per_item - 1) / p_.pixels_per_item;
     run_walks(distance_columns_, column_items, map.mask(), W, H, R * R, col_sq_.at_least(c, pixels * 4),
               col_row_.at_least(c, pixels * 4));
     run_2d(distance_rows_, W, H, col_sq_(), col_row_(), map.index(), W, H, R, squared_.at_least(c, pixels * 4),
            nearest_.at_least(c, pixels * 4));
-    out.squared.create(H, W);
-    out.nearest.create(H, W);
     read("read distances", squared_(), pixels * 4, out.squared.data);
     read("read nearest edges", nearest_(), pixels * 4, out.nearest.data, CL_TRUE);
     settle();
@@ -165,12 +170,6 @@ class OpenClBackend final : public Backend {
     const std::size_t items = (static_cast<std::size_t>(W) + p_.pixels_per_item - 1) / p_.pixels_per_item;
     queue_.enqueueNDRangeKernel(k.kernel, cl::NullRange, cl::NDRange(round_up(items, p_.local_x), round_up(H, p_.local_y)),
                                 cl::NDRange(p_.local_x, p_.local_y), nullptr, event(k.name));
-  }
-  template <typename... Args>
-  void run_1d(Kernel& k, int n, Args&&... args) {
-    set_args(k.kernel, 0, std::forward<Args>(args)...);
-    queue_.enqueueNDRangeKernel(k.kernel, cl::NullRange, cl::NDRange(round_up(n, p_.local_1d)),
-                                cl::NDRange(p_.local_1d), nullptr, event(k.name));
   }
   // A kernel whose work-items each walk a row, a column or a segment.
   template <typename... Args>

@@ -31,13 +31,13 @@ void choose_launch_shapes(Program& p, bool cpu) {
   p.local_x = std::min<std::size_t>(cpu ? 8 : 32, std::min(d.max_work_group, d.max_item_sizes[0]));
   p.local_y =
       std::max<std::size_t>(1, std::min<std::size_t>({cpu ? 8u : 4u, d.max_work_group / p.local_x, d.max_item_sizes[1]}));
-  p.local_1d = std::min<std::size_t>(64, std::min(d.max_work_group, d.max_item_sizes[0]));
-  p.local_walk = cpu ? 1 : p.local_1d;
+  p.local_walk = cpu ? 1 : std::min<std::size_t>(64, std::min(d.max_work_group, d.max_item_sizes[0]));
 }
 
 std::string options_for(const Program& p) {
   std::string o = "-cl-std=CL1.2 -DBLUR_SHIFT=" + std::to_string(2 * EdgePlan::kTapBits - EdgePlan::kBlurBits) +
-                  " -DPIXELS_PER_ITEM=" + std::to_string(p.pixels_per_item) + " -DHYSTERESIS_SERIAL=" + std::to_string(p.serial_hysteresis ? 1 : 0) +
+                  " -DPIXELS_PER_ITEM=" + std::to_string(p.pixels_per_item) +
+                  " -DHYSTERESIS_SERIAL=" + std::to_string(p.serial_hysteresis ? 1 : 0) +
                   " -DTILE_W=" + std::to_string(p.tile_w) + " -DTILE_H=" + std::to_string(p.tile_h);
   // Division and square root as the host rounds them: the same bits as ref/.
   if (p.device.correctly_rounded) o += " -cl-fp32-correctly-rounded-divide-sqrt";

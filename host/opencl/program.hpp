@@ -29,10 +29,9 @@ struct Program {
   int tile_w = 1, tile_h = 1;            // hysteresis tiles (a work-item or a work-group each)
   int pixels_per_item = 1;               // of a row, a vector of them, in the per-pixel kernels
   std::size_t local_x = 1, local_y = 1;  // work-group of the per-pixel kernels
-  std::size_t local_1d = 1;              // of the other 1-D kernels
   // Of the kernels whose work-items each walk a row, a column or a segment:
   // 1 on a CPU (a work-group a walk: the cores share them out, and no lanes
-  // run across walks of different lengths), local_1d on a GPU.
+  // run across walks of different lengths), 64 on a GPU (or what it allows).
   std::size_t local_walk = 1;
 };
 
