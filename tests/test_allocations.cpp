@@ -1,5 +1,5 @@
 // No allocation per frame on the hot path once the first frames are done
-// (issue 4): counted by replacing the global operator new in this binary.
+// (issues 4 and 5): counted by replacing the global operator new in this binary.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -10,6 +10,7 @@
 
 #include "fixtures.hpp"
 #include "host/detector.hpp"
+#include "host/opencl/backend.hpp"
 
 namespace {
 std::atomic<long> allocations{0};
@@ -39,11 +40,12 @@ std::vector<cv::Mat1b> frames(const fs::path& seq, const std::string& cam, int n
 
 }  // namespace
 
-TEST(Allocations, SimdStagesAllocateNothingOnceWarm) {
+// The stages of one backend over three frames, twice.
+void expect_stages_allocate_nothing_once_warm(Backend& backend) {
   const fs::path seq = test::generated("pole", 4, 640, 480);
   const auto left = frames(seq, "cam0", 3);
   ASSERT_EQ(left.size(), 3u);
-  const auto simd = make_backend("simd");
+  Backend* const simd = &backend;
   EdgeMap maps[3];  // one per frame, as the detector keeps its past frames' maps
   DistanceField field;
   std::vector<SearchRequest> requests;
@@ -70,9 +72,16 @@ TEST(Allocations, SimdStagesAllocateNothingOnceWarm) {
     const long after = allocations.load();
     if (i >= 3) counted[0] += before_distance - before_edges, counted[1] += before_search - before_distance, counted[2] += after - before_search;
   }
-  EXPECT_EQ(counted[0], 0) << "edges";
-  EXPECT_EQ(counted[1], 0) << "distance";
-  EXPECT_EQ(counted[2], 0) << "search";
+  EXPECT_EQ(counted[0], 0) << backend.name() << " edges";
+  EXPECT_EQ(counted[1], 0) << backend.name() << " distance";
+  EXPECT_EQ(counted[2], 0) << backend.name() << " search";
+}
+
+TEST(Allocations, SimdStagesAllocateNothingOnceWarm) { expect_stages_allocate_nothing_once_warm(*make_backend("simd")); }
+
+// The host glue's allocations (the OpenCL driver's own, through malloc, are not counted).
+TEST(Allocations, OpenClStagesAllocateNothingOnceWarm) {
+  expect_stages_allocate_nothing_once_warm(*make_opencl_backend(""));
 }
 
 TEST(Allocations, DetectorAllocatesAlmostNothingPerFrameOnceWarm) {

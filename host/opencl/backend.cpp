@@ -101,7 +101,9 @@ class OpenClBackend final : public Backend {
     out.mask.create(H, W);
     out.index.create(H, W);
     // The map keeps an edge list of its own size; the list kernel's buffer holds a whole image's worth.
-    if (bytes) queue_.enqueueCopyBuffer(edge_scratch_(), map.edges.at_least(c, bytes), 0, 0, bytes, nullptr, event("copy edge list"));
+    if (bytes)
+      queue_.enqueueCopyBuffer(edge_scratch_(), map.edges.at_least(c, bytes), 0, 0, bytes, nullptr,
+                               event("copy edge list"));
     read("read edge list", edge_scratch_(), bytes, out.edges.data());
     read("read edge map", mask, pixels, out.mask.data);
     read("read edge index", map.index(), pixels * 4, out.index.data, CL_TRUE);
@@ -151,16 +153,17 @@ class OpenClBackend final : public Backend {
     return m.isContinuous() ? m : M(m.clone());
   }
 
-  // Each command's event, when profiling, under the name it is summed by.
-  cl::Event* event(const std::string& what) {
+  // Each command's event, when profiling, under the name it is summed by
+  // (a plain string: naming a command must not allocate on the hot path).
+  cl::Event* event(const char* what) {
     if (!profile_) return nullptr;
     pending_.emplace_back(what, cl::Event());
     return &pending_.back().second;
   }
-  void write(const std::string& what, cl::Buffer& b, std::size_t bytes, const void* data, cl_bool blocking = CL_FALSE) {
+  void write(const char* what, cl::Buffer& b, std::size_t bytes, const void* data, cl_bool blocking = CL_FALSE) {
     if (bytes) queue_.enqueueWriteBuffer(b, blocking, 0, bytes, data, nullptr, event(what));
   }
-  void read(const std::string& what, cl::Buffer& b, std::size_t bytes, void* data, cl_bool blocking = CL_FALSE) {
+  void read(const char* what, cl::Buffer& b, std::size_t bytes, void* data, cl_bool blocking = CL_FALSE) {
     if (bytes) queue_.enqueueReadBuffer(b, blocking, 0, bytes, data, nullptr, event(what));
   }
   // A per-pixel kernel: a work-item for each pixels_per_item pixels of a row.
@@ -169,14 +172,14 @@ class OpenClBackend final : public Backend {
     set_args(k.kernel, 0, std::forward<Args>(args)...);
     const std::size_t items = (static_cast<std::size_t>(W) + p_.pixels_per_item - 1) / p_.pixels_per_item;
     queue_.enqueueNDRangeKernel(k.kernel, cl::NullRange, cl::NDRange(round_up(items, p_.local_x), round_up(H, p_.local_y)),
-                                cl::NDRange(p_.local_x, p_.local_y), nullptr, event(k.name));
+                                cl::NDRange(p_.local_x, p_.local_y), nullptr, event(k.name.c_str()));
   }
   // A kernel whose work-items each walk a row, a column or a segment.
   template <typename... Args>
   void run_walks(Kernel& k, int n, Args&&... args) {
     set_args(k.kernel, 0, std::forward<Args>(args)...);
     queue_.enqueueNDRangeKernel(k.kernel, cl::NullRange, cl::NDRange(round_up(n, p_.local_walk)),
-                                cl::NDRange(p_.local_walk), nullptr, event(k.name));
+                                cl::NDRange(p_.local_walk), nullptr, event(k.name.c_str()));
   }
   static void set_args(cl::Kernel&, int) {}
   template <typename T, typename... Rest>
@@ -275,7 +278,7 @@ class OpenClBackend final : public Backend {
         set_args(hysteresis_.kernel, 0, level_(), mask(), W, H, pass == 0 ? 1 : 0, changed, dirty_[pass % 2](),
                  dirty_[1 - pass % 2]());
         queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, cl::NDRange(tiles), cl::NDRange(1), nullptr,
-                                    event(hysteresis_.name));
+                                    event(hysteresis_.name.c_str()));
         read("read hysteresis flag", changed, 4, &grew, CL_TRUE);
         if (!grew) return &mask;
       }
@@ -287,7 +290,7 @@ class OpenClBackend final : public Backend {
       int grew = 0;
       write("write hysteresis flag", changed, 4, &zero);
       set_args(hysteresis_.kernel, 0, level_(), *from, W, H, *to, changed);
-      queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, global, local, nullptr, event(hysteresis_.name));
+      queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, global, local, nullptr, event(hysteresis_.name.c_str()));
       read("read hysteresis flag", changed, 4, &grew, CL_TRUE);
       std::swap(from, to);
       if (!grew) return from == &mask() ? &mask : nullptr;
