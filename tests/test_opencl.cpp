@@ -1,7 +1,7 @@
 // What is particular to the OpenCL backend: choosing a device, falling back to
-// simd, the build log, and the kernels shaped for a GPU as well as for a CPU,
-// also where linking has to cross many tiles. Its
-// equivalence with the reference: test_backend_equivalence.cpp.
+// simd, the build log, the kernels shaped for a GPU as well as for a CPU (also
+// where linking has to cross many tiles), maps kept on the device,
+// empty images. Its equivalence with the reference: test_backend_equivalence.cpp.
 #include <gtest/gtest.h>
 
 #include <cstdlib>

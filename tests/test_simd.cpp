@@ -15,24 +15,6 @@ TEST(Simd, ReportsItsInstructionSet) {
   EXPECT_EQ(make_backend("simd")->name(), "simd");
 }
 
-TEST(Simd, EdgesEqualTheReference) {
-  const auto ref = make_backend("ref"), simd = make_backend("simd");
-  int total = 0;
-  for (const cv::Mat1b& img : test_images())
-    for (const EdgeParams& p : {EdgeParams{}, with_thresholds(2, 1), with_thresholds(30, 6), with_thresholds(8, 8)}) {
-      EdgeMap a, b;
-      ref->edges(img, edge_plan(p), a);
-      simd->edges(img, edge_plan(p), b);
-      expect_equal_maps(a, b, size_of(img) + " thresholds " + std::to_string(p.high_threshold));
-      total += static_cast<int>(a.edges.size());
-      // Hysteresis kept weak edges (low < high), so linking was exercised.
-      if (p.low_threshold < p.high_threshold && img.total() > 10000) {
-        EXPECT_GT(static_cast<int>(a.edges.size()), a.strong);
-      }
-    }
-  EXPECT_GT(total, 100000);
-}
-
 TEST(Simd, StagesGiveTheSameWithAnyNumberOfThreads) {
   // Row bands per thread: more threads than rows leaves bands empty, and
   // hysteresis must cross every band border (8 threads on a 2-core machine too).
