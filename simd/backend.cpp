@@ -19,12 +19,13 @@ class SimdBackend final : public Backend {
   }
   void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
               std::vector<SearchResult>& out) override {
-    simd::search(target, requests, params, out);
+    simd::search(target, requests, params, out, search_);
   }
 
  private:
   simd::EdgeWorkspace edges_;
   simd::DistanceWorkspace distance_;
+  simd::SearchWorkspace search_;
 };
 
 }  // namespace

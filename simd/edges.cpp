@@ -88,7 +88,6 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
     ws.blur0.assign(static_cast<std::size_t>(S) * H, 0), ws.dog.assign(static_cast<std::size_t>(S) * H, 0);
     ws.level.assign(n, 0);
     ws.padded.assign(threads, {});
-    ws.band_edges.assign(threads, {});
     ws.stack.assign(threads, {});
   }
   for (auto& p : ws.padded) p.value.resize(static_cast<std::size_t>(W) + 2 * rmax);
@@ -227,38 +226,37 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
     }
   }
 
-  // 5. The edge list in raster order: each band lists its own, then they are joined.
+  // 5. The edge list in raster order: each band counts its edges, then writes
+  // them from its offset on, with its rows of the index, while they are in cache.
   const float scale = static_cast<float>(EdgePlan::kGradientScale);
+  std::vector<int>& first = ws.band_first;
+  first.assign(static_cast<std::size_t>(bands) + 1, 0);
 #pragma omp parallel for schedule(static, 1)
   for (int b = 0; b < bands; ++b) {
-    std::vector<EdgePixel>& list = ws.band_edges[b].value;
-    list.clear();
+    int n = 0;
+    for (int y = H * b / bands; y < H * (b + 1) / bands; ++y) for_each_byte_equal(mask + at(0, y), W, 255, [&](int) { ++n; });
+    first[b + 1] = n;
+  }
+  for (int b = 0; b < bands; ++b) first[b + 1] += first[b];
+  out.edges.resize(static_cast<std::size_t>(first[bands]));
+  out.index.create(H, W);
+#pragma omp parallel for schedule(static, 1)
+  for (int b = 0; b < bands; ++b) {
+    int next = first[b];
     for (int y = H * b / bands; y < H * (b + 1) / bands; ++y) {
       const std::int32_t *dc = padded_row(ws.dog, y), *du = padded_row(ws.dog, y - 1), *dd = padded_row(ws.dog, y + 1);
       const std::int32_t *bc = padded_row(ws.blur0, y), *bu = padded_row(ws.blur0, y - 1), *bd = padded_row(ws.blur0, y + 1);
-      for_each_byte_equal(out.mask.ptr<std::uint8_t>(y), W, 255, [&](int x) {
-        EdgePixel e;
+      int* index = out.index.ptr<int>(y);
+      std::fill_n(index, W, -1);
+      for_each_byte_equal(mask + at(0, y), W, 255, [&](int x) {
+        EdgePixel& e = out.edges[static_cast<std::size_t>(next)];
         e.x = x, e.y = y;
         subpixel_crossing(x, y, dc[x], dc[x - 1], dc[x + 1], du[x], dd[x], e.sx, e.sy);
         e.gx = static_cast<float>(bc[x + 1] - bc[x - 1]) / scale;
         e.gy = static_cast<float>(bd[x] - bu[x]) / scale;
         e.magnitude = std::sqrt(e.gx * e.gx + e.gy * e.gy);
-        list.push_back(e);
+        index[x] = next++;
       });
-    }
-  }
-  std::size_t total = 0;
-  for (const auto& list : ws.band_edges) total += list.value.size();
-  out.edges.resize(total);
-  out.index.create(H, W);
-#pragma omp parallel for schedule(static, 1)
-  for (int b = 0; b < bands; ++b) {
-    std::size_t offset = 0;
-    for (int k = 0; k < b; ++k) offset += ws.band_edges[k].value.size();
-    for (int y = H * b / bands; y < H * (b + 1) / bands; ++y) std::fill_n(out.index.ptr<int>(y), W, -1);
-    for (const EdgePixel& e : ws.band_edges[b].value) {
-      out.index(e.y, e.x) = static_cast<int>(offset);
-      out.edges[offset++] = e;
     }
   }
 }

@@ -17,7 +17,7 @@ struct EdgeWorkspace {
   std::vector<std::uint8_t> level;         // 0 nothing, 1 weak candidate, 2 strong
   PerThreadVector<std::vector<cv::Point>> stack;  // hysteresis, per row band: pixels still to grow from
   PerThreadVector<std::vector<std::int32_t>> padded;  // per thread: one grey row with its border
-  PerThreadVector<std::vector<EdgePixel>> band_edges;  // per row band (one per thread): its edges, in raster order
+  std::vector<int> band_first;  // per row band (one per thread) the index of its first edge, and the total last
 };
 
 void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorkspace& ws);

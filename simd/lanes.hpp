@@ -9,6 +9,37 @@ namespace thinobs::simd {
 using Lanes = xsimd::batch<std::int32_t>;
 constexpr int kLanes = static_cast<int>(Lanes::size);
 
+// Lanes::gather(base, offsets): xsimd 8.1's AVX2 and AVX-512 overloads for
+// 32-bit gathers never match (their enable_if is a non-type parameter of type
+// void), so its generic one loads lane by lane. This calls the instruction.
+inline Lanes gather(const std::int32_t* base, const Lanes& offsets) {
+#if XSIMD_WITH_AVX512F
+  static_assert(Lanes::size == 16, "AVX-512 lanes");
+  return _mm512_i32gather_epi32(offsets, base, 4);
+#elif XSIMD_WITH_AVX2
+  static_assert(Lanes::size == 8, "AVX2 lanes");
+  return _mm256_i32gather_epi32(base, offsets, 4);
+#else
+  return Lanes::gather(base, offsets);
+#endif
+}
+
+// Bit k set where lane k is true (lane order; for visiting few true lanes
+// without a branch per lane).
+inline unsigned lane_bits(const xsimd::batch_bool<std::int32_t>& b) {
+#if XSIMD_WITH_AVX512F
+  return static_cast<unsigned>(static_cast<__mmask16>(b));
+#elif XSIMD_WITH_AVX2
+  return static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(b)));
+#elif XSIMD_WITH_SSE2
+  return static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(b)));
+#else
+  alignas(64) std::int32_t bit_of[kLanes];
+  for (int k = 0; k < kLanes; ++k) bit_of[k] = 1 << k;
+  return static_cast<unsigned>(xsimd::hadd(xsimd::select(b, Lanes::load_aligned(bit_of), Lanes(0))));
+#endif
+}
+
 // Calls f(i) for each i in [0, n) with bytes[i] == value, in order, skipping
 // whole lane groups of other bytes (edge maps are mostly empty).
 template <class F>

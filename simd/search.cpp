@@ -23,19 +23,30 @@ void pixel_at(const SearchRequest& r, FloatLanes t, Lanes& x, Lanes& y) {
   y = xsimd::batch_cast<std::int32_t>(xsimd::floor(FloatLanes(r.origin_y) + t * FloatLanes(r.dir_y) + half));
 }
 
+// One bit a pixel where the map has an edge. An epipolar segment crosses rows,
+// a new cache line of the index map (4 bytes a pixel) nearly every step; the
+// bits are a 32nd of it and stay in cache. The index is read at the hits only.
+void mark_edges(const EdgeMap& map, std::vector<std::uint32_t>& bits) {
+  const std::size_t W = static_cast<std::size_t>(map.mask.cols), n = W * static_cast<std::size_t>(map.mask.rows);
+  bits.assign(n / 32 + 1, 0u);
+  for (const EdgePixel& e : map.edges) {
+    const std::size_t at = static_cast<std::size_t>(e.y) * W + static_cast<std::size_t>(e.x);
+    bits[at / 32] |= 1u << (at % 32);
+  }
+}
+
 }  // namespace
 
 void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
-            std::vector<SearchResult>& out) {
+            std::vector<SearchResult>& out, SearchWorkspace& ws) {
   const int W = target.mask.cols, H = target.mask.rows;
   out.resize(requests.size());
+  mark_edges(target, ws.edge_bits);
   alignas(64) float steps[kLanes];
   for (int k = 0; k < kLanes; ++k) steps[k] = static_cast<float>(k);
   const FloatLanes lane_steps = FloatLanes::load_aligned(steps);
-  alignas(64) std::int32_t bit_of[kLanes];
-  for (int k = 0; k < kLanes; ++k) bit_of[k] = 1 << k;
-  const Lanes lane_bit = Lanes::load_aligned(bit_of);
   const int* index = target.index.ptr<int>(0);
+  const auto* words = reinterpret_cast<const std::int32_t*>(ws.edge_bits.data());
   const ref::CandidateCheck matches(params);
 
 #pragma omp parallel for schedule(dynamic, 64)
@@ -56,13 +67,12 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
         const auto repeat = (step > Lanes(0)) && (x == px) && (y == py);
         const auto visit = inside && !repeat;
         const Lanes offset = xsimd::select(visit, y * Lanes(W) + x, Lanes(0));
-        const Lanes edge = xsimd::select(visit, Lanes::gather(index, offset), Lanes(-1));
-        // The lanes on an edge as bits, visited in lane order (few per group: no branch per lane).
-        unsigned bits = static_cast<unsigned>(xsimd::hadd(xsimd::select(edge >= Lanes(0), lane_bit, Lanes(0))));
+        const Lanes word = simd::gather(words, offset >> 5);
+        unsigned bits = lane_bits(visit && ((word >> (offset & Lanes(31))) & Lanes(1)) != Lanes(0));
         if (!bits) continue;
-        edge.store_aligned(found);
+        offset.store_aligned(found);
         for (; bits; bits &= bits - 1) {
-          const EdgePixel& c = target.edges[found[__builtin_ctz(bits)]];
+          const EdgePixel& c = target.edges[index[found[__builtin_ctz(bits)]]];
           if (matches(r, c)) summary.add(position_on_segment(r, c));
         }
       }
