@@ -23,16 +23,30 @@ void pixel_at(const SearchRequest& r, FloatLanes t, Lanes& x, Lanes& y) {
   y = xsimd::batch_cast<std::int32_t>(xsimd::floor(FloatLanes(r.origin_y) + t * FloatLanes(r.dir_y) + half));
 }
 
-// One bit a pixel where the map has an edge. An epipolar segment crosses rows,
+// One bit a pixel where the map has an edge, and before each word of 32 the
+// number of edges in the words before it. An epipolar segment crosses rows,
 // a new cache line of the index map (4 bytes a pixel) nearly every step; the
-// bits are a 32nd of it and stay in cache. The index is read at the hits only.
-void mark_edges(const EdgeMap& map, std::vector<std::uint32_t>& bits) {
-  const std::size_t W = static_cast<std::size_t>(map.mask.cols), n = W * static_cast<std::size_t>(map.mask.rows);
-  bits.assign(n / 32 + 1, 0u);
-  for (const EdgePixel& e : map.edges) {
-    const std::size_t at = static_cast<std::size_t>(e.y) * W + static_cast<std::size_t>(e.x);
-    bits[at / 32] |= 1u << (at % 32);
+// bits and counts are a 16th of it and stay in cache. With the edges in raster
+// order (EdgeMap's contract, checked here) an edge's index is its rank among
+// the bits; otherwise (a map made by hand) the index map says it.
+bool mark_edges(const EdgeMap& map, SearchWorkspace& ws) {
+  const std::size_t W = static_cast<std::size_t>(map.mask.cols), words = W * static_cast<std::size_t>(map.mask.rows) / 32 + 1;
+  ws.edge_bits.assign(words, 0u);
+  ws.edges_before.resize(words);
+  bool raster_order = true;
+  std::size_t last = 0;
+  for (std::size_t i = 0; i < map.edges.size(); ++i) {
+    const std::size_t at = static_cast<std::size_t>(map.edges[i].y) * W + static_cast<std::size_t>(map.edges[i].x);
+    raster_order = raster_order && (i == 0 || at > last);
+    last = at;
+    ws.edge_bits[at / 32] |= 1u << (at % 32);
   }
+  std::int32_t before = 0;
+  for (std::size_t w = 0; w < words; ++w) {
+    ws.edges_before[w] = before;
+    before += __builtin_popcount(ws.edge_bits[w]);
+  }
+  return raster_order;
 }
 
 }  // namespace
@@ -41,7 +55,7 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
             std::vector<SearchResult>& out, SearchWorkspace& ws) {
   const int W = target.mask.cols, H = target.mask.rows;
   out.resize(requests.size());
-  mark_edges(target, ws.edge_bits);
+  const bool by_rank = mark_edges(target, ws);
   alignas(64) float steps[kLanes];
   for (int k = 0; k < kLanes; ++k) steps[k] = static_cast<float>(k);
   const FloatLanes lane_steps = FloatLanes::load_aligned(steps);
@@ -72,7 +86,9 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
         if (!bits) continue;
         offset.store_aligned(found);
         for (; bits; bits &= bits - 1) {
-          const EdgePixel& c = target.edges[index[found[__builtin_ctz(bits)]]];
+          const std::int32_t at = found[__builtin_ctz(bits)];
+          const std::uint32_t earlier = ws.edge_bits[at >> 5] & ((1u << (at & 31)) - 1u);
+          const EdgePixel& c = target.edges[by_rank ? ws.edges_before[at >> 5] + __builtin_popcount(earlier) : index[at]];
           if (matches(r, c)) summary.add(position_on_segment(r, c));
         }
       }

@@ -13,7 +13,8 @@ namespace thinobs::simd {
 
 // Kept from call to call: no allocation once warm.
 struct SearchWorkspace {
-  std::vector<std::uint32_t> edge_bits;  // the target map's edges, a bit a pixel, raster order
+  std::vector<std::uint32_t> edge_bits;     // the target map's edges, a bit a pixel, raster order
+  std::vector<std::int32_t> edges_before;  // per word of edge_bits: the edges in the words before it
 };
 
 void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,

@@ -105,6 +105,24 @@ TEST_P(Equivalence, SearchEqualsTheReference) {
   EXPECT_TRUE(none.empty());
 }
 
+// A map made by hand need not list its edges in raster order: the index map
+// still says where each one is (simd finds an edge by its rank in raster order
+// only when the list is in that order).
+TEST_P(Equivalence, SearchOfAMapListedOutOfOrderEqualsTheReference) {
+  std::mt19937 rng(12);
+  EdgeMap target;
+  ref_->edges(test_images().back(), edge_plan({}), target);
+  ASSERT_GT(target.edges.size(), 100u);
+  std::shuffle(target.edges.begin(), target.edges.end(), rng);
+  for (std::size_t i = 0; i < target.edges.size(); ++i) target.index(target.edges[i].y, target.edges[i].x) = static_cast<int>(i);
+  target.device_tag = 0;
+  std::vector<SearchResult> a;
+  expect_same_search(*ref_, *tested_, target, random_requests(target, 3000, rng), "shuffled edge list", a);
+  int with_candidates = 0;
+  for (const SearchResult& r : a) with_candidates += r.count > 0;
+  EXPECT_GT(with_candidates, 300);
+}
+
 TEST_P(Equivalence, WholeDetectorEqualsTheReferenceOnGeneratedSequences) {
   expect_same_runs(GetParam(), generated("pole", 30), "pole", Mode::stereo);
   expect_same_runs(GetParam(), generated("cable", 30), "cable", Mode::stereo);
