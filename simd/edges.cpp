@@ -29,24 +29,28 @@ void convolve_row(const std::int32_t* src, const std::vector<int>& taps, int n, 
 }
 
 // Column pass at row y: sum_k taps[k] rows(clamp(y + k - r), x), rounded half
-// up to kBlurBits fractional bits.
+// up to kBlurBits fractional bits. The rows of the taps are found once a row
+// (`src`, 2r + 1 of them), not once a lane group.
 struct ColumnPass {
   const std::vector<int>& taps;
   const std::int32_t* rows;
   int width, height;
-  const std::int32_t* row(int y) const { return rows + static_cast<std::ptrdiff_t>(std::clamp(y, 0, height - 1)) * width; }
   static constexpr int kShift = 2 * EdgePlan::kTapBits - EdgePlan::kBlurBits;
-  Lanes at(int y, int x) const {
-    const int r = static_cast<int>(taps.size()) / 2;
-    Lanes sum = Lanes(taps[r]) * Lanes::load_unaligned(row(y) + x);
-    for (int k = 0; k < r; ++k)
-      sum += Lanes(taps[k]) * (Lanes::load_unaligned(row(y + k - r) + x) + Lanes::load_unaligned(row(y + r - k) + x));
+  int radius() const { return static_cast<int>(taps.size()) / 2; }
+  void rows_for(int y, const std::int32_t** src) const {
+    for (int k = 0; k <= 2 * radius(); ++k)
+      src[k] = rows + static_cast<std::ptrdiff_t>(std::clamp(y + k - radius(), 0, height - 1)) * width;
+  }
+  Lanes at(const std::int32_t* const* src, int x) const {
+    const int r = radius();
+    Lanes sum = Lanes(taps[r]) * Lanes::load_unaligned(src[r] + x);
+    for (int k = 0; k < r; ++k) sum += Lanes(taps[k]) * (Lanes::load_unaligned(src[k] + x) + Lanes::load_unaligned(src[2 * r - k] + x));
     return (sum + Lanes(1 << (kShift - 1))) >> kShift;
   }
-  std::int32_t at_scalar(int y, int x) const {
-    const int r = static_cast<int>(taps.size()) / 2;
-    std::int32_t sum = taps[r] * row(y)[x];
-    for (int k = 0; k < r; ++k) sum += taps[k] * (row(y + k - r)[x] + row(y + r - k)[x]);
+  std::int32_t at_scalar(const std::int32_t* const* src, int x) const {
+    const int r = radius();
+    std::int32_t sum = taps[r] * src[r][x];
+    for (int k = 0; k < r; ++k) sum += taps[k] * (src[k][x] + src[2 * r - k][x]);
     return (sum + (1 << (kShift - 1))) >> kShift;
   }
 };
@@ -89,8 +93,10 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
     ws.level.assign(n, 0);
     ws.padded.assign(threads, {});
     ws.stack.assign(threads, {});
+    ws.tap_rows.assign(threads, {});
   }
   for (auto& p : ws.padded) p.value.resize(static_cast<std::size_t>(W) + 2 * rmax);
+  for (auto& t : ws.tap_rows) t.value.resize(plan.taps0.size() + plan.taps1.size());
   if (W == 0 || H == 0) {
     out.mask.create(H, W), out.index.create(H, W), out.edges.clear(), out.strong = 0;
     return;
@@ -101,7 +107,10 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
   for (int y = 0; y < H; ++y) {
     std::int32_t* pad = ws.padded[omp_get_thread_num()].value.data();
     const std::uint8_t* g = grey.ptr<std::uint8_t>(y);
-    for (int x = -rmax; x < W + rmax; ++x) pad[x + rmax] = g[std::clamp(x, 0, W - 1)];
+    // Interior and borders apart: one loop with the clamp inside does not vectorise.
+    std::copy(g, g + W, pad + rmax);
+    std::fill(pad, pad + rmax, std::int32_t{g[0]});
+    std::fill(pad + rmax + W, pad + 2 * rmax + W, std::int32_t{g[W - 1]});
     const std::size_t row = static_cast<std::size_t>(y) * W;
     convolve_row(pad + rmax - r0, plan.taps0, W, ws.rows0.data() + row);
     convolve_row(pad + rmax - r1, plan.taps1, W, ws.rows1.data() + row);
@@ -113,15 +122,18 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
   for (int y = 0; y < H; ++y) {
     std::int32_t* b0 = ws.blur0.data() + static_cast<std::size_t>(y) * S;
     std::int32_t* dog = ws.dog.data() + static_cast<std::size_t>(y) * S;
+    const std::int32_t** src0 = ws.tap_rows[omp_get_thread_num()].value.data();
+    const std::int32_t** src1 = src0 + plan.taps0.size();
+    pass0.rows_for(y, src0), pass1.rows_for(y, src1);
     int x = 0;
     for (; x + kLanes <= W; x += kLanes) {
-      const Lanes v0 = pass0.at(y, x);
+      const Lanes v0 = pass0.at(src0, x);
       v0.store_unaligned(b0 + 1 + x);
-      (pass1.at(y, x) - v0).store_unaligned(dog + 1 + x);
+      (pass1.at(src1, x) - v0).store_unaligned(dog + 1 + x);
     }
     for (; x < W; ++x) {
-      b0[1 + x] = pass0.at_scalar(y, x);
-      dog[1 + x] = pass1.at_scalar(y, x) - b0[1 + x];
+      b0[1 + x] = pass0.at_scalar(src0, x);
+      dog[1 + x] = pass1.at_scalar(src1, x) - b0[1 + x];
     }
     replicate_border(b0, W);
     replicate_border(dog, W);
