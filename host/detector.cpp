@@ -224,7 +224,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     } else {
       TrackerParams params = config_.tracker;
       if (config_.mode == Mode::mono) params.effective_edges = config_.mono_effective_edges;
-      const TrackResult tr = track(tracked, left_edges_, field_, geometry_, prior, params);
+      const TrackResult tr = track(tracked, left_edges_, field_, geometry_, prior, params, glue_threads_);
       r.tracking_lost = tr.lost;
       // Lost: stereo starts the map afresh rather than carry depths with a wrong
       // pose; mono, which could not, carries them with the prior.

@@ -1,6 +1,7 @@
 #include "host/tracker.hpp"
 
 #include <Eigen/Cholesky>
+#include <array>
 #include <cmath>
 
 namespace thinobs {
@@ -34,11 +35,10 @@ struct Normal {
   double sum_sq = 0;
 };
 
-// Builds the normal equations at pose T: matches are found anew at every pose.
-Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges, const DistanceField& field,
-                 const RectifiedGeometry& g, const Eigen::Isometry3d& T, const MotionPrior& prior,
-                 const TrackerParams& p) {
-  Normal n;
+// The edge term of the normal equations at pose T for edges [begin, end):
+// matches are found anew at every pose.
+void add_edges(const TrackedEdge* begin, const TrackedEdge* end, const EdgeMap& new_edges, const DistanceField& field,
+               const RectifiedGeometry& g, const Eigen::Isometry3d& T, const TrackerParams& p, Normal& n) {
   const double radius_sq = p.search_radius_px * p.search_radius_px;
   const double cos_max = cos_deg(p.max_angle_deg);
   const auto huber_cost = [&](double r) {
@@ -47,7 +47,8 @@ Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges
   };
   const double unmatched_cost = huber_cost(p.search_radius_px);  // keeps costs of different match sets comparable
   const int W = field.squared.cols, H = field.squared.rows;
-  for (const TrackedEdge& e : edges) {
+  for (const TrackedEdge* it = begin; it != end; ++it) {
+    const TrackedEdge& e = *it;
     const Eigen::Vector3d m((e.pixel.x() - g.cx) / g.fx, (e.pixel.y() - g.cy) / g.fy, 1.0);
     const Eigen::Vector3d X = T.linear() * m / e.depth.rho + T.translation();
     if (X.z() <= 1e-3) {
@@ -87,6 +88,26 @@ Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges
     ++n.matches;
     n.sum_sq += r * r;
   }
+}
+
+// The normal equations at pose T. The edges are split into a fixed number of
+// parts, summed each on its own and then in order: the same sums whatever
+// the number of cores (on one when the backend's own threads have them).
+Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges, const DistanceField& field,
+                 const RectifiedGeometry& g, const Eigen::Isometry3d& T, const MotionPrior& prior,
+                 const TrackerParams& p, bool threads) {
+  constexpr int kParts = 16;
+  std::array<Normal, kParts> parts;
+  const std::size_t n_edges = edges.size();
+#pragma omp parallel for schedule(static) if (threads)
+  for (int k = 0; k < kParts; ++k)
+    add_edges(edges.data() + n_edges * k / kParts, edges.data() + n_edges * (k + 1) / kParts, new_edges, field, g, T, p,
+              parts[k]);
+  Normal n;
+  for (const Normal& part : parts) {
+    n.H += part.H, n.b += part.b, n.cost += part.cost;
+    n.matches += part.matches, n.sum_sq += part.sum_sq;
+  }
   if (p.effective_edges > 0 && static_cast<int>(edges.size()) > p.effective_edges) {
     const double share = static_cast<double>(p.effective_edges) / static_cast<double>(edges.size());
     n.H *= share, n.b *= share, n.cost *= share;
@@ -123,10 +144,10 @@ Eigen::Isometry3d apply(const Eigen::Isometry3d& T, const Vec6& d) {
 }  // namespace
 
 TrackResult track(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges, const DistanceField& field,
-                  const RectifiedGeometry& g, const MotionPrior& prior, const TrackerParams& p) {
+                  const RectifiedGeometry& g, const MotionPrior& prior, const TrackerParams& p, bool threads) {
   TrackResult result;
   Eigen::Isometry3d T = prior.T_new_current;  // LM starts at the prior (paper Section 3.1.2)
-  Normal n = linearise(edges, new_edges, field, g, T, prior, p);
+  Normal n = linearise(edges, new_edges, field, g, T, prior, p, threads);
   double mu = 1e-3;
   for (int it = 0; it < p.max_iterations; ++it) {
     result.iterations = it + 1;
@@ -136,7 +157,7 @@ TrackResult track(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edge
     // Converged: a step of 1e-5 rad / 1e-5 m moves an edge 1 m away by 0.005 px at f = 500.
     if (d.norm() < 1e-5) break;
     const Eigen::Isometry3d T_try = apply(T, d);
-    const Normal n_try = linearise(edges, new_edges, field, g, T_try, prior, p);
+    const Normal n_try = linearise(edges, new_edges, field, g, T_try, prior, p, threads);
     if (n_try.cost < n.cost) {
       T = T_try;
       n = n_try;

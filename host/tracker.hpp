@@ -48,7 +48,9 @@ struct TrackResult {
   bool lost = false;  // too few matches: the caller resets rather than trusting the pose
 };
 
+// threads: the edges over OpenMP's threads (results do not depend on how many).
 TrackResult track(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges, const DistanceField& field,
-                  const RectifiedGeometry& g, const MotionPrior& prior, const TrackerParams& params);
+                  const RectifiedGeometry& g, const MotionPrior& prior, const TrackerParams& params,
+                  bool threads = true);
 
 }  // namespace thinobs

@@ -3,6 +3,7 @@
 
 #include "fixtures.hpp"
 
+#include <omp.h>
 #include <random>
 
 #include "host/backend.hpp"
@@ -90,6 +91,25 @@ TEST(Tracker, RecoversAKnownMotionFromAnOffPrior) {
   EXPECT_LT(r.rms_px, 0.5) << "what remains is the pixel grid's rounding";
   // The covariance is a covariance.
   EXPECT_GT(r.covariance.diagonal().minCoeff(), 0);
+}
+
+TEST(Tracker, ThePoseDoesNotDependOnTheCores) {
+  const Eigen::Isometry3d truth = motion(0.03, 0.008, 0.6, -0.3);
+  const Synthetic s = make_scene(truth, 900, 1);
+  MotionPrior prior;
+  prior.source = MotionPrior::Source::odometry;
+  prior.T_new_current = motion(0.027, 0.0, 0.4, 0.0);
+  const TrackResult serial = track(s.current, s.next, s.field, geometry(), prior, {}, false);
+  const int cores = omp_get_max_threads();
+  for (int threads : {1, 2, 3, 7}) {
+    omp_set_num_threads(threads);
+    const TrackResult r = track(s.current, s.next, s.field, geometry(), prior, {}, true);
+    EXPECT_TRUE(r.T_new_current.matrix() == serial.T_new_current.matrix()) << threads << " threads";
+    EXPECT_TRUE(r.covariance == serial.covariance) << threads << " threads";
+    EXPECT_EQ(r.matches, serial.matches);
+    EXPECT_EQ(r.iterations, serial.iterations);
+  }
+  omp_set_num_threads(cores);
 }
 
 TEST(Tracker, StrongPriorsHoldThePoseAtThePrior) {
