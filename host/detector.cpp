@@ -242,7 +242,14 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   if (propagate_depths) {
     const double radius_sq = config_.propagate_match_px * config_.propagate_match_px;
     const double cos_max = cos_deg(config_.search.max_angle_deg);
-    for (const DetectedEdge& e : previous_) {
+    // Each old edge's landing over the cores; then, in order, who takes each new edge.
+    const int n = static_cast<int>(previous_.size());
+    moved_.resize(previous_.size());
+#pragma omp parallel for schedule(static) if (glue_threads_)
+    for (int i = 0; i < n; ++i) {
+      const DetectedEdge& e = previous_[i];
+      Moved& m = moved_[i];
+      m.onto = -1;
       if (!(e.rho > 0)) continue;
       const Propagated p = propagate({double(e.sx), double(e.sy)}, {e.rho, e.sigma * e.sigma}, T, geometry_,
                                      config_.process_sigma);
@@ -252,10 +259,15 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
       if (field_.squared(iy, ix) > radius_sq) continue;
       const int j = field_.nearest(iy, ix);
       if (j < 0 || !gradients_agree(e.gx, e.gy, edges[j].gx, edges[j].gy, cos_max)) continue;
-      // Two old edges on one new one: the more certain wins.
-      if (state[j].rho > 0 && state[j].variance <= p.estimate.variance) continue;
-      state[j] = p.estimate;
-      edges[j].frames = e.frames + 1;
+      m.onto = j, m.estimate = p.estimate;
+    }
+    for (int i = 0; i < n; ++i) {
+      const Moved& m = moved_[i];
+      if (m.onto < 0) continue;
+      // Two old edges on one new one: the more certain wins (the first on a tie).
+      if (state[m.onto].rho > 0 && state[m.onto].variance <= m.estimate.variance) continue;
+      state[m.onto] = m.estimate;
+      edges[m.onto].frames = previous_[i].frames + 1;
     }
   }
   r.ms.mapping = ms_since(t0);

@@ -157,6 +157,11 @@ class Detector {
     Eigen::Vector2d p0, dir;
   };
   std::vector<Segment> segments_;
+  struct Moved {                               // an old edge propagated: the new edge it lands on (-1: none)
+    int onto = -1;
+    InverseDepth estimate;
+  };
+  std::vector<Moved> moved_;
   std::vector<std::size_t> labelled_;          // which edge a label input belongs to
   std::vector<LabelEdge> label_in_;
   std::vector<bool> obstacle_;
