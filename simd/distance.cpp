@@ -86,9 +86,9 @@ Lanes lane_numbers() {
   return Lanes::load_aligned(k);
 }
 
-void window_minima(const std::int32_t* col_sq, int W, int R, const WindowKeys& keys, DistanceStrip& strip) {
+void window_minima(const std::int32_t* col_sq, int W, int R, const WindowKeys& keys, const Lanes& lanes,
+                   DistanceStrip& strip) {
   const int R2 = R * R;
-  const Lanes lanes = lane_numbers();
   std::int32_t* G = strip.padded.data() + R;  // G[-R .. W + lanes + R) readable, "far" outside the row
   std::int32_t *best = strip.best.data(), *arg = strip.arg.data();
   if (keys.fit) {
@@ -172,6 +172,7 @@ void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField&
 
   const int vector_width = W / kLanes * kLanes, strips = (H + kStripRows - 1) / kStripRows;
   const WindowKeys keys(W, R);
+  const Lanes lanes = lane_numbers();
 #pragma omp parallel for schedule(static)
   for (int s = 0; s < strips; ++s) {
     DistanceStrip& strip = ws.strip[omp_get_thread_num()].value;
@@ -189,7 +190,7 @@ void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField&
     // Phase 2, row by row.
     for (int y = y0; y < y1; ++y) {
       const std::size_t at = static_cast<std::size_t>(y - y0) * W;
-      window_minima(strip.col_sq.data() + at, W, R, keys, strip);
+      window_minima(strip.col_sq.data() + at, W, R, keys, lanes, strip);
       nearest_edges(edges, strip.col_row.data() + at, strip, R2, out.squared.ptr<int>(y), out.nearest.ptr<int>(y));
     }
   }
