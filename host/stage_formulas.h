@@ -4,19 +4,36 @@
  * kernels of kernels/). Same expressions, same order, no fused multiply-add
  * (-ffp-contract=off on the host, FP_CONTRACT OFF on the device) and correctly
  * rounded division and square root: every backend gets the same bits.
- * Plain C: scalars in, pointers for what comes out. */
+ * Plain C: scalars in, pointers for what comes out. The search's formulas
+ * are also C++ templates over Real (float, or xsimd lanes of floats for
+ * simd/): branch-free, each result chosen by THINOBS_PICK among values all
+ * computed, so that a lane gets the bits of the scalar call. */
 #ifndef THINOBS_STAGE_FORMULAS_H
 #define THINOBS_STAGE_FORMULAS_H
 
 #ifdef __cplusplus
 #include <cmath>
-#define THINOBS_SQRT std::sqrt
-#define THINOBS_FABS std::fabs
+#define THINOBS_SQRT sqrt
+#define THINOBS_FABS fabs
+#define THINOBS_GENERIC template <class Real>
+#define THINOBS_MASK auto
+#define THINOBS_PICK(c, a, b) pick(c, a, b)
 namespace thinobs::formulas {
+using std::fabs;  // with xsimd's, found by argument for lanes
+using std::sqrt;
+inline float pick(bool c, float a, float b) { return c ? a : b; }
+template <class Mask, class Lanes>
+Lanes pick(const Mask& c, const Lanes& a, const Lanes& b) {
+  return select(c, a, b);
+}
 #else
 #pragma OPENCL FP_CONTRACT OFF
 #define THINOBS_SQRT sqrt
 #define THINOBS_FABS fabs
+#define THINOBS_GENERIC
+#define THINOBS_MASK int
+#define THINOBS_PICK(c, a, b) ((c) ? (a) : (b))
+#define Real float
 #endif
 
 /* Where the DoG's zero line crosses one axis near a crossing pixel: linear
@@ -61,34 +78,33 @@ static inline void subpixel_offset(int dog, int left, int right, int up, int dow
 
 /* Where a candidate edge (its crossing s, its gradient g) lies along the line
  * origin + t * dir: where the line crosses the edge. */
-static inline float position_on_line(float origin_x, float origin_y, float dir_x, float dir_y, float sx, float sy,
-                                     float gx, float gy) {
-  const float ox = sx - origin_x, oy = sy - origin_y;
-  const float m = THINOBS_SQRT(gx * gx + gy * gy);
-  const float along = ox * dir_x + oy * dir_y;
-  if (!(m > 0.0f)) return along;
-  const float nx = gx / m, ny = gy / m;
-  const float cos = dir_x * nx + dir_y * ny;
-  if (THINOBS_FABS(cos) < THINOBS_PARALLEL_COS) return along;
-  return (ox * nx + oy * ny) / cos;
+THINOBS_GENERIC static inline Real position_on_line(Real origin_x, Real origin_y, Real dir_x, Real dir_y, Real sx,
+                                                    Real sy, Real gx, Real gy) {
+  const Real ox = sx - origin_x, oy = sy - origin_y;
+  const Real m = THINOBS_SQRT(gx * gx + gy * gy);
+  const Real along = ox * dir_x + oy * dir_y;
+  const Real nx = gx / m, ny = gy / m; /* not finite when m is 0: not picked then */
+  const Real cos = dir_x * nx + dir_y * ny;
+  const Real crossing = (ox * nx + oy * ny) / cos;
+  return THINOBS_PICK((m > 0.0f) && !(THINOBS_FABS(cos) < THINOBS_PARALLEL_COS), crossing, along);
 }
 
 /* The search's candidate check: gradient magnitudes within a factor whose
  * square is ratio2 either way, directions within an angle whose squared
  * cosine is cos_max2 (the dot product's sign kept). */
-static inline int gradients_match(float qgx, float qgy, float cgx, float cgy, float ratio2, float cos_max2) {
-  const float q2 = qgx * qgx + qgy * qgy, c2 = cgx * cgx + cgy * cgy;
-  if (!(q2 > 0.0f) || !(c2 > 0.0f)) return 0;
-  if (c2 > ratio2 * q2 || q2 > ratio2 * c2) return 0;
-  const float dot = qgx * cgx + qgy * cgy;
-  return dot > 0.0f && dot * dot >= cos_max2 * q2 * c2;
+THINOBS_GENERIC static inline THINOBS_MASK gradients_match(Real qgx, Real qgy, Real cgx, Real cgy, float ratio2,
+                                                           float cos_max2) {
+  const Real q2 = qgx * qgx + qgy * qgy, c2 = cgx * cgx + cgy * cgy;
+  const Real dot = qgx * cgx + qgy * cgy;
+  return (q2 > 0.0f) && (c2 > 0.0f) && !(c2 > ratio2 * q2) && !(q2 > ratio2 * c2) && (dot > 0.0f) &&
+         (dot * dot >= cos_max2 * q2 * c2);
 }
 
 /* Count, mean and variance of candidate positions taken one at a time in the
  * order found (Welford's update, in float: one pass, no list, no double). */
-static inline void summary_add(float* n, float* mean, float* m2, float t) {
+THINOBS_GENERIC static inline void summary_add(Real* n, Real* mean, Real* m2, Real t) {
   *n += 1.0f;
-  const float d = t - *mean;
+  const Real d = t - *mean;
   *mean += d / *n;
   *m2 += d * (t - *mean);
 }
@@ -96,6 +112,12 @@ static inline void summary_add(float* n, float* mean, float* m2, float t) {
 #ifdef __cplusplus
 }  // namespace thinobs::formulas
 #endif
+#ifndef __cplusplus
+#undef Real
+#endif
 #undef THINOBS_SQRT
 #undef THINOBS_FABS
+#undef THINOBS_GENERIC
+#undef THINOBS_MASK
+#undef THINOBS_PICK
 #endif

@@ -42,6 +42,8 @@ class CandidateCheck {
 // float, so that an OpenCL work-item without doubles computes the same bits).
 class CandidateSummary {
  public:
+  CandidateSummary() = default;
+  CandidateSummary(float n, float mean, float m2) : n_(n), mean_(mean), m2_(m2) {}  // a summary made elsewhere (lanes)
   void add(float t) { formulas::summary_add(&n_, &mean_, &m2_, t); }
   SearchResult result() const {
     SearchResult r;

@@ -24,6 +24,31 @@ inline Lanes gather(const std::int32_t* base, const Lanes& offsets) {
 #endif
 }
 
+using FloatLanes = xsimd::batch<float>;
+static_assert(FloatLanes::size == Lanes::size, "float and int32 lanes of one width");
+
+inline FloatLanes gather(const float* base, const Lanes& offsets) {
+#if XSIMD_WITH_AVX512F
+  return _mm512_i32gather_ps(offsets, base, 4);
+#elif XSIMD_WITH_AVX2
+  return _mm256_i32gather_ps(base, offsets, 4);
+#else
+  return FloatLanes::gather(base, offsets);
+#endif
+}
+
+// Lane k of the result is lane k - 1 of `now`; lane 0 is the last lane of `before`.
+inline Lanes shift_in(const Lanes& now, const Lanes& before) {
+#if XSIMD_WITH_AVX512F
+  return _mm512_alignr_epi32(now, before, kLanes - 1);
+#else
+  alignas(64) std::int32_t both[2 * kLanes];
+  before.store_aligned(both);
+  now.store_aligned(both + kLanes);
+  return Lanes::load_unaligned(both + kLanes - 1);
+#endif
+}
+
 // Bit k set where lane k is true (lane order; for visiting few true lanes
 // without a branch per lane).
 inline unsigned lane_bits(const xsimd::batch_bool<std::int32_t>& b) {

@@ -12,8 +12,10 @@ namespace thinobs::simd {
 
 namespace {
 
-using FloatLanes = xsimd::batch<float>;
-static_assert(FloatLanes::size == Lanes::size, "float and int32 lanes of one width");
+// Requests are taken a block at a time: walked one by one into a list of
+// candidates, whose checks and positions then fill whole lane groups, and
+// whose sums run a request a lane.
+constexpr std::size_t kBlock = 32;
 
 // The pixel p(t) rounded half up, as ref::segment_pixels computes it (no fused
 // multiply-add anywhere: the build says -ffp-contract=off).
@@ -30,7 +32,8 @@ void pixel_at(const SearchRequest& r, FloatLanes t, Lanes& x, Lanes& y) {
 // order (EdgeMap's contract, checked here) an edge's index is its rank among
 // the bits; otherwise (a map made by hand) the index map says it.
 bool mark_edges(const EdgeMap& map, SearchWorkspace& ws) {
-  const std::size_t W = static_cast<std::size_t>(map.mask.cols), words = W * static_cast<std::size_t>(map.mask.rows) / 32 + 1;
+  const std::size_t W = static_cast<std::size_t>(map.mask.cols),
+                    words = W * static_cast<std::size_t>(map.mask.rows) / 32 + 1;
   ws.edge_bits.assign(words, 0u);
   ws.edges_before.resize(words);
   bool raster_order = true;
@@ -49,6 +52,132 @@ bool mark_edges(const EdgeMap& map, SearchWorkspace& ws) {
   return raster_order;
 }
 
+// What the walks read of the target map.
+struct Targets {
+  const SearchWorkspace& ws;
+  const int* index;  // the index map, for maps not in raster order
+  bool by_rank;      // the edge list is in raster order: an edge's index is its rank among the bits
+  FloatLanes lane_steps;
+  std::int32_t edge_at(std::int32_t at) const { return by_rank ? rank(at) : index[at]; }
+  // Edges at pixels before `at` (raster order).
+  std::int32_t rank(std::int32_t at) const {
+    const std::uint32_t earlier = ws.edge_bits[at >> 5] & ((1u << (at & 31)) - 1u);
+    return ws.edges_before[at >> 5] + __builtin_popcount(earlier);
+  }
+};
+
+// The general walk: a lane group of steps at a time, the bits gathered.
+// Candidates go into `c` as the edges' indices.
+void walk(const SearchRequest& r, int W, int H, const Targets& targets, std::size_t i, SearchCandidates& c) {
+  const auto* words = reinterpret_cast<const std::int32_t*>(targets.ws.edge_bits.data());
+  const int steps_total = static_cast<int>(std::floor(r.t_max - r.t_min)) + 1;
+  alignas(64) std::int32_t found[kLanes];
+  Lanes px(0), py(0);  // the pixels of the lane group before (step 0 is never a repeat)
+  for (int k0 = 0; k0 < steps_total; k0 += kLanes) {
+    // Step k visits p(t_min + k); it is skipped outside the image or on the pixel of step k - 1.
+    const FloatLanes k = FloatLanes(static_cast<float>(k0)) + targets.lane_steps;
+    Lanes x, y;
+    pixel_at(r, FloatLanes(r.t_min) + k, x, y);
+    const Lanes step = xsimd::batch_cast<std::int32_t>(k);
+    const auto inside =
+        (x >= Lanes(0)) && (y >= Lanes(0)) && (x < Lanes(W)) && (y < Lanes(H)) && (step < Lanes(steps_total));
+    const auto repeat = (step > Lanes(0)) && (x == shift_in(x, px)) && (y == shift_in(y, py));
+    px = x, py = y;
+    const auto visit = inside && !repeat;
+    const Lanes offset = xsimd::select(visit, y * Lanes(W) + x, Lanes(0));
+    const Lanes word = simd::gather(words, offset >> 5);
+    unsigned bits = lane_bits(visit && ((word >> (offset & Lanes(31))) & Lanes(1)) != Lanes(0));
+    if (!bits) continue;
+    offset.store_aligned(found);
+    for (; bits; bits &= bits - 1) c.add(targets.edge_at(found[__builtin_ctz(bits)]), static_cast<std::int32_t>(i));
+  }
+}
+
+// A stereo request (along a row, one pixel a step): when its steps' pixels
+// are one run of consecutive pixels (what rounding nearly always gives, and
+// is checked), its candidates are a run of ranks, no walk. False: walk.
+bool along_row(const SearchRequest& r, int W, int H, const Targets& targets, std::size_t i, SearchCandidates& c) {
+  if (r.dir_y != 0.0f || (r.dir_x != 1.0f && r.dir_x != -1.0f)) return false;
+  const int steps_total = static_cast<int>(std::floor(r.t_max - r.t_min)) + 1;
+  const std::int32_t dx = r.dir_x > 0 ? 1 : -1;
+  Lanes x, y, x0, y0;
+  pixel_at(r, FloatLanes(r.t_min), x0, y0);
+  const std::int32_t first_x = x0.get(0), row = y0.get(0);
+  for (int k0 = 0; k0 < steps_total; k0 += kLanes) {
+    const FloatLanes k = FloatLanes(static_cast<float>(k0)) + targets.lane_steps;
+    pixel_at(r, FloatLanes(r.t_min) + k, x, y);
+    const Lanes step = xsimd::batch_cast<std::int32_t>(k);
+    if (!xsimd::all(step >= Lanes(steps_total) || (x == Lanes(first_x) + step * Lanes(dx) && y == Lanes(row))))
+      return false;
+  }
+  if (row < 0 || row >= H) return true;
+  const std::int32_t last_x = first_x + (steps_total - 1) * dx;
+  const std::int32_t lo = std::max(0, std::min(first_x, last_x)), hi = std::min(W - 1, std::max(first_x, last_x));
+  if (lo > hi) return true;
+  const std::int32_t begin = targets.rank(row * W + lo), end = targets.rank(row * W + hi + 1);
+  for (std::int32_t k = 0; k < end - begin; ++k) c.add(dx > 0 ? begin + k : end - 1 - k, static_cast<std::int32_t>(i));
+  return true;
+}
+
+// A field of the structs in `base` at `index`, on lanes (the structs hold
+// 4-byte fields only).
+template <class Struct>
+FloatLanes gather_field(const Struct* base, const Lanes& index, std::size_t field_offset) {
+  static_assert(sizeof(Struct) % 4 == 0, "whole 4-byte fields");
+  const auto* words = reinterpret_cast<const float*>(base);
+  return simd::gather(words, index * Lanes(static_cast<std::int32_t>(sizeof(Struct) / 4)) +
+                                 Lanes(static_cast<std::int32_t>(field_offset / 4)));
+}
+
+void check_candidates(const EdgeMap& target, const std::vector<SearchRequest>& requests,
+                      const ref::CandidateCheck& check, SearchCandidates& c) {
+  const std::size_t n = c.count;  // padded to whole lane groups with copies of the last one
+  for (std::size_t j = n; j % kLanes; ++j) c.edge[j] = c.edge[n - 1], c.request[j] = c.request[n - 1];
+  const EdgePixel* edges = target.edges.data();
+  const SearchRequest* rs = requests.data();
+  for (std::size_t j = 0; j < n; j += kLanes) {
+    const Lanes e = Lanes::load_unaligned(c.edge.data() + j), q = Lanes::load_unaligned(c.request.data() + j);
+    const FloatLanes cgx = gather_field(edges, e, offsetof(EdgePixel, gx)),
+                     cgy = gather_field(edges, e, offsetof(EdgePixel, gy));
+    const FloatLanes qgx = gather_field(rs, q, offsetof(SearchRequest, gx)),
+                     qgy = gather_field(rs, q, offsetof(SearchRequest, gy));
+    const auto passes = formulas::gradients_match<FloatLanes>(qgx, qgy, cgx, cgy, check.ratio2(), check.cos_max2());
+    const FloatLanes t = formulas::position_on_line<FloatLanes>(
+        gather_field(rs, q, offsetof(SearchRequest, origin_x)), gather_field(rs, q, offsetof(SearchRequest, origin_y)),
+        gather_field(rs, q, offsetof(SearchRequest, dir_x)), gather_field(rs, q, offsetof(SearchRequest, dir_y)),
+        gather_field(edges, e, offsetof(EdgePixel, sx)), gather_field(edges, e, offsetof(EdgePixel, sy)), cgx, cgy);
+    t.store_unaligned(c.position.data() + j);
+    xsimd::select(passes, FloatLanes(1.0f), FloatLanes(0.0f)).store_unaligned(c.passes.data() + j);
+  }
+}
+
+// Each request's candidates summed in the order found, a lane per request
+// (formulas::summary_add on lanes: the bits of the scalar sum).
+void summarise(const SearchCandidates& c, std::size_t first, std::size_t last, std::vector<SearchResult>& out) {
+  alignas(64) std::int32_t start[kBlock + kLanes] = {}, count[kBlock + kLanes] = {};
+  for (std::size_t j = 0; j < c.count; ++j) ++count[static_cast<std::size_t>(c.request[j]) - first];
+  for (std::size_t q = 1; q < last - first; ++q) start[q] = start[q - 1] + count[q - 1];
+  alignas(64) float n[kLanes], mean[kLanes], m2[kLanes];
+  for (std::size_t g = 0; g < last - first; g += kLanes) {
+    const Lanes from = Lanes::load_aligned(start + g), how_many = Lanes::load_aligned(count + g);
+    FloatLanes sum_n(0.0f), sum_mean(0.0f), sum_m2(0.0f);
+    const std::int32_t most = *std::max_element(count + g, count + g + kLanes);
+    const FloatLanes how_many_f = xsimd::batch_cast<float>(how_many);
+    for (std::int32_t k = 0; k < most; ++k) {
+      const Lanes at = xsimd::select(Lanes(k) < how_many, from + Lanes(k), Lanes(0));
+      const auto use =
+          (FloatLanes(static_cast<float>(k)) < how_many_f) && (simd::gather(c.passes.data(), at) != FloatLanes(0.0f));
+      FloatLanes next_n = sum_n, next_mean = sum_mean, next_m2 = sum_m2;
+      formulas::summary_add(&next_n, &next_mean, &next_m2, simd::gather(c.position.data(), at));
+      sum_n = xsimd::select(use, next_n, sum_n), sum_mean = xsimd::select(use, next_mean, sum_mean),
+      sum_m2 = xsimd::select(use, next_m2, sum_m2);
+    }
+    sum_n.store_aligned(n), sum_mean.store_aligned(mean), sum_m2.store_aligned(m2);
+    for (std::size_t q = g; q < std::min(last - first, g + kLanes); ++q)
+      out[first + q] = ref::CandidateSummary(n[q - g], mean[q - g], m2[q - g]).result();
+  }
+}
+
 }  // namespace
 
 void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
@@ -58,42 +187,30 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
   const bool by_rank = mark_edges(target, ws);
   alignas(64) float steps[kLanes];
   for (int k = 0; k < kLanes; ++k) steps[k] = static_cast<float>(k);
-  const FloatLanes lane_steps = FloatLanes::load_aligned(steps);
-  const int* index = target.index.ptr<int>(0);
-  const auto* words = reinterpret_cast<const std::int32_t*>(ws.edge_bits.data());
-  const ref::CandidateCheck matches(params);
+  const Targets targets{ws, target.index.ptr<int>(0), by_rank, FloatLanes::load_aligned(steps)};
+  const ref::CandidateCheck check(params);
+  const std::size_t blocks = (requests.size() + kBlock - 1) / kBlock;
+  ws.candidates.resize(static_cast<std::size_t>(omp_get_max_threads()));
 
-#pragma omp parallel for schedule(dynamic, 64)
-  for (std::size_t i = 0; i < requests.size(); ++i) {
-    const SearchRequest& r = requests[i];
-    ref::CandidateSummary summary;
-    if (r.t_max >= r.t_min) {
-      const int steps_total = static_cast<int>(std::floor(r.t_max - r.t_min)) + 1;
-      alignas(64) std::int32_t found[kLanes];
-      for (int k0 = 0; k0 < steps_total; k0 += kLanes) {
-        // Step k visits p(t_min + k); it is skipped outside the image or on the pixel of step k - 1.
-        const FloatLanes k = FloatLanes(static_cast<float>(k0)) + lane_steps;
-        Lanes x, y, px, py;
-        pixel_at(r, FloatLanes(r.t_min) + k, x, y);
-        pixel_at(r, FloatLanes(r.t_min) + (k - FloatLanes(1.0f)), px, py);
-        const Lanes step = xsimd::batch_cast<std::int32_t>(k);
-        const auto inside = (x >= Lanes(0)) && (y >= Lanes(0)) && (x < Lanes(W)) && (y < Lanes(H)) && (step < Lanes(steps_total));
-        const auto repeat = (step > Lanes(0)) && (x == px) && (y == py);
-        const auto visit = inside && !repeat;
-        const Lanes offset = xsimd::select(visit, y * Lanes(W) + x, Lanes(0));
-        const Lanes word = simd::gather(words, offset >> 5);
-        unsigned bits = lane_bits(visit && ((word >> (offset & Lanes(31))) & Lanes(1)) != Lanes(0));
-        if (!bits) continue;
-        offset.store_aligned(found);
-        for (; bits; bits &= bits - 1) {
-          const std::int32_t at = found[__builtin_ctz(bits)];
-          const std::uint32_t earlier = ws.edge_bits[at >> 5] & ((1u << (at & 31)) - 1u);
-          const EdgePixel& c = target.edges[by_rank ? ws.edges_before[at >> 5] + __builtin_popcount(earlier) : index[at]];
-          if (matches(r, c)) summary.add(position_on_segment(r, c));
-        }
+#pragma omp parallel
+  {
+    SearchCandidates& c = ws.candidates[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(dynamic, 2)
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t first = b * kBlock, last = std::min(requests.size(), first + kBlock);
+      std::size_t most = kLanes;  // a step finds at most one candidate; room to pad the last lane group
+      for (std::size_t i = first; i < last; ++i)
+        if (requests[i].t_max >= requests[i].t_min)
+          most += static_cast<std::size_t>(std::floor(requests[i].t_max - requests[i].t_min)) + 1;
+      c.reset(most);
+      for (std::size_t i = first; i < last; ++i) {
+        const SearchRequest& r = requests[i];
+        if (!(r.t_max >= r.t_min)) continue;
+        if (!(by_rank && along_row(r, W, H, targets, i, c))) walk(r, W, H, targets, i, c);
       }
+      if (c.count) check_candidates(target, requests, check, c);
+      summarise(c, first, last, out);
     }
-    out[i] = summary.result();
   }
 }
 

@@ -79,8 +79,10 @@ inline EdgeParams with_thresholds(double high, double low) {
 }
 
 // Requests from the target's own edges, moved and turned a little, along rows
-// (stereo) and at every angle (epipolar), some partly off the image; an empty
-// and a reversed segment last.
+// (stereo: exactly, either way, and nearly) and at every angle (epipolar),
+// some partly off the image; then a row far along its line, where float steps
+// skip pixels (a backend that assumes one pixel a step gets it wrong), an
+// empty and a reversed segment.
 inline std::vector<SearchRequest> random_requests(const EdgeMap& target, int n, std::mt19937& rng) {
   std::uniform_real_distribution<float> u(-1, 1);
   std::vector<SearchRequest> requests;
@@ -89,12 +91,18 @@ inline std::vector<SearchRequest> random_requests(const EdgeMap& target, int n, 
     SearchRequest q;
     const float angle = k % 2 ? 3.14159265f : 3.14159265f * u(rng);
     q.dir_x = std::cos(angle), q.dir_y = std::sin(angle);
+    if (k % 4 == 1) q.dir_x = k % 8 == 1 ? -1.0f : 1.0f, q.dir_y = 0.0f;
     q.origin_x = e.sx + 6 * u(rng), q.origin_y = e.sy + 6 * u(rng);
     q.t_min = k % 5 == 0 ? 0.0f : 20 * u(rng);
     q.t_max = q.t_min + (k % 7 == 0 ? 70.0f : 12 * (u(rng) + 1));
     q.gx = e.gx * (1 + 0.4f * u(rng)), q.gy = e.gy * (1 + 0.4f * u(rng));
     requests.push_back(q);
   }
+  const EdgePixel& e = target.edges.front();
+  SearchRequest far;  // at 2e7 floats are 2 apart: the steps' pixels are every other one, some twice
+  far.dir_x = -1, far.dir_y = 0, far.origin_x = 2e7f + static_cast<float>(e.x), far.origin_y = e.sy;
+  far.t_min = 2e7f - 40, far.t_max = 2e7f + 40, far.gx = e.gx, far.gy = e.gy;
+  requests.push_back(far);
   requests.push_back(SearchRequest{});
   SearchRequest reversed;
   reversed.t_min = 5, reversed.t_max = 2;
