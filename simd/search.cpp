@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "ref/search.hpp"
 #include "simd/lanes.hpp"
@@ -72,16 +73,20 @@ void walk(const SearchRequest& r, int W, int H, const Targets& targets, std::siz
   const auto* words = reinterpret_cast<const std::int32_t*>(targets.ws.edge_bits.data());
   const int steps_total = static_cast<int>(std::floor(r.t_max - r.t_min)) + 1;
   alignas(64) std::int32_t found[kLanes];
-  Lanes px(0), py(0);  // the pixels of the lane group before (step 0 is never a repeat)
+  // The pixels of the lane group before; none before step 0 (INT_MIN: a cast's
+  // out-of-range value, never inside the image).
+  const Lanes sign(std::numeric_limits<std::int32_t>::min());
+  Lanes px = sign, py = sign;
+  const Lanes W_biased(W ^ sign.get(0)), H_biased(H ^ sign.get(0));
   for (int k0 = 0; k0 < steps_total; k0 += kLanes) {
     // Step k visits p(t_min + k); it is skipped outside the image or on the pixel of step k - 1.
     const FloatLanes k = FloatLanes(static_cast<float>(k0)) + targets.lane_steps;
     Lanes x, y;
     pixel_at(r, FloatLanes(r.t_min) + k, x, y);
     const Lanes step = xsimd::batch_cast<std::int32_t>(k);
-    const auto inside =
-        (x >= Lanes(0)) && (y >= Lanes(0)) && (x < Lanes(W)) && (y < Lanes(H)) && (step < Lanes(steps_total));
-    const auto repeat = (step > Lanes(0)) && (x == shift_in(x, px)) && (y == shift_in(y, py));
+    // 0 <= x < W as one signed comparison of the values with their sign bit flipped.
+    const auto inside = ((x ^ sign) < W_biased) && ((y ^ sign) < H_biased) && (step < Lanes(steps_total));
+    const auto repeat = (x == shift_in(x, px)) && (y == shift_in(y, py));
     px = x, py = y;
     const auto visit = inside && !repeat;
     const Lanes offset = xsimd::select(visit, y * Lanes(W) + x, Lanes(0));
