@@ -3,25 +3,69 @@
 // on it that pass the candidate check (host/stage_formulas.h). On a CPU
 // (PIXELS_PER_ITEM > 1) the steps are taken a vector at a time: positions,
 // rounding, bounds and repeats on lanes, the candidates then in step order.
+// A stereo request along a row, into a map whose edge list is in raster
+// order, takes the run of the list between its segment's ends instead.
 
-static inline void consider(__global const int* index, __global const EdgePixel* edges, int W, int x, int y,
-                            const SearchRequest* r, float ratio2, float cos_max2, float* n, float* mean, float* m2) {
-  const int e = index[y * W + x];
-  if (e < 0) return;
+static inline void consider_edge(__global const EdgePixel* edges, int e, const SearchRequest* r, float ratio2,
+                                 float cos_max2, float* n, float* mean, float* m2) {
   const EdgePixel c = edges[e];
   if (gradients_match(r->gx, r->gy, c.gx, c.gy, ratio2, cos_max2))
     summary_add(n, mean, m2, position_on_line(r->origin_x, r->origin_y, r->dir_x, r->dir_y, c.sx, c.sy, c.gx, c.gy));
 }
 
-__kernel void search_segments(__global const int* index, __global const EdgePixel* edges, int W, int H,
-                              __global const SearchRequest* requests, int n_requests, float ratio2, float cos_max2,
-                              __global SearchResult* results) {
+static inline void consider(__global const int* index, __global const EdgePixel* edges, int W, int x, int y,
+                            const SearchRequest* r, float ratio2, float cos_max2, float* n, float* mean, float* m2) {
+  const int e = index[y * W + x];
+  if (e >= 0) consider_edge(edges, e, r, ratio2, cos_max2, n, mean, m2);
+}
+
+// A request along a row (direction exactly (1, 0) or (-1, 0)) whose steps'
+// pixels are one run of consecutive pixels, which rounding nearly always
+// gives and which is checked here: its edges are a run of the raster-order
+// list, from the first edge found from one end of the row segment to the
+// last found from the other. 0: not such a request, walk it.
+static inline int along_row(__global const int* index, __global const EdgePixel* edges, int W, int H,
+                            const SearchRequest* r, int steps, float ratio2, float cos_max2, float* n, float* mean,
+                            float* m2) {
+  if (r->dir_y != 0.0f || (r->dir_x != 1.0f && r->dir_x != -1.0f)) return 0;
+  const int dx = r->dir_x > 0.0f ? 1 : -1;
+  const int x0 = (int)floor(r->origin_x + r->t_min * r->dir_x + 0.5f);
+  const int y = (int)floor(r->origin_y + r->t_min * r->dir_y + 0.5f); /* t * 0: the same row at every step */
+#if PIXELS_PER_ITEM > 1
+  const intV lane = vloadV(0, kLane);
+  for (int k0 = 0; k0 < steps; k0 += PIXELS_PER_ITEM) {
+    const intV step = (intV)(k0) + lane;
+    const floatV t = (floatV)(r->t_min) + convert_floatV(step);
+    const intV x = convert_intV(floor((floatV)(r->origin_x) + t * (floatV)(r->dir_x) + (floatV)(0.5f)));
+    if (any((step < steps) & (x != (intV)(x0) + step * (intV)(dx)))) return 0;
+  }
+#else
+  for (int k = 1; k < steps; ++k)
+    if ((int)floor(r->origin_x + (r->t_min + (float)k) * r->dir_x + 0.5f) != x0 + k * dx) return 0;
+#endif
+  if (y < 0 || y >= H) return 1;
+  const int x1 = x0 + (steps - 1) * dx;
+  const int lo = max(0, min(x0, x1)), hi = min(W - 1, max(x0, x1));
+  int first = -1, last = -1;
+  for (int x = lo; x <= hi && first < 0; ++x) first = index[y * W + x];
+  for (int x = hi; x >= lo && last < 0; --x) last = index[y * W + x];
+  if (first < 0) return 1;
+  if (dx > 0)
+    for (int e = first; e <= last; ++e) consider_edge(edges, e, r, ratio2, cos_max2, n, mean, m2);
+  else
+    for (int e = last; e >= first; --e) consider_edge(edges, e, r, ratio2, cos_max2, n, mean, m2);
+  return 1;
+}
+
+__kernel void search_segments(__global const int* index, __global const EdgePixel* edges, int raster_order, int W,
+                              int H, __global const SearchRequest* requests, int n_requests, float ratio2,
+                              float cos_max2, __global SearchResult* results) {
   const int i = get_global_id(0);
   if (i >= n_requests) return;
   const SearchRequest r = requests[i];
   float n = 0.0f, mean = 0.0f, m2 = 0.0f;
-  if (r.t_max >= r.t_min) {
-    const int steps = (int)floor(r.t_max - r.t_min) + 1;
+  const int steps = r.t_max >= r.t_min ? (int)floor(r.t_max - r.t_min) + 1 : 0;
+  if (steps > 0 && !(raster_order && along_row(index, edges, W, H, &r, steps, ratio2, cos_max2, &n, &mean, &m2))) {
 #if PIXELS_PER_ITEM > 1
     // Step k visits p(t_min + k) rounded half up, unless it is outside the
     // image or the pixel of step k - 1 (a line's pixels never come back).

@@ -141,7 +141,8 @@ class OpenClBackend final : public Backend {
     DeviceMap& map = on_device(target);
     write("write requests", requests_.at_least(c, n * sizeof(SearchRequest)), n * sizeof(SearchRequest),
           requests.data());
-    run_walks(search_, static_cast<int>(n), map.index(), map.edges(), W, H, requests_(), static_cast<int>(n),
+    run_walks(search_, static_cast<int>(n), map.index(), map.edges(), map.raster_order ? 1 : 0, W, H, requests_(),
+              static_cast<int>(n),
               check.ratio2(), check.cos_max2(), results_.at_least(c, n * sizeof(SearchResult)));
     read("read results", results_(), n * sizeof(SearchResult), out.data(), CL_TRUE);
     settle();
@@ -206,6 +207,7 @@ class OpenClBackend final : public Backend {
     int W = 0, H = 0;
     std::size_t n = 0;
     EdgePixel first{}, last{};
+    bool raster_order = true;  // the edge list is (the searches' row runs rely on it)
     Buffer mask, index, edges;
   };
 
@@ -221,6 +223,7 @@ class OpenClBackend final : public Backend {
     map.tag = out.device_tag = ++tags;
     map.last_used = ++uses_;
     map.W = out.mask.cols, map.H = out.mask.rows, map.n = out.edges.size();
+    map.raster_order = true;  // list_edges writes the rows in order
     if (map.n) map.first = out.edges.front(), map.last = out.edges.back();
   }
   static bool same_pixel(const EdgePixel& a, const EdgePixel& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
@@ -243,6 +246,8 @@ class OpenClBackend final : public Backend {
     write("write edge index", uploaded_.index.at_least(c, pixels * 4), pixels * 4, index.data);
     // Blocking: mask and index may be copies that end with this function.
     write("write edge list", uploaded_.edges.at_least(c, bytes), bytes, m.edges.data(), CL_TRUE);
+    const auto not_after = [](const EdgePixel& a, const EdgePixel& b) { return !(a.y < b.y || (a.y == b.y && a.x < b.x)); };
+    uploaded_.raster_order = std::adjacent_find(m.edges.begin(), m.edges.end(), not_after) == m.edges.end();
     return uploaded_;
   }
 
