@@ -18,6 +18,9 @@ namespace {
 // whose sums run a request a lane.
 constexpr std::size_t kBlock = 32;
 
+// Steps of a request with t_max >= t_min: t_min, t_min + 1, ... up to t_max.
+int steps_of(const SearchRequest& r) { return static_cast<int>(std::floor(r.t_max - r.t_min)) + 1; }
+
 // The pixel p(t) rounded half up, as ref::segment_pixels computes it (no fused
 // multiply-add anywhere: the build says -ffp-contract=off).
 void pixel_at(const SearchRequest& r, FloatLanes t, Lanes& x, Lanes& y) {
@@ -71,13 +74,13 @@ struct Targets {
 // Candidates go into `c` as the edges' indices.
 void walk(const SearchRequest& r, int W, int H, const Targets& targets, std::size_t i, SearchCandidates& c) {
   const auto* words = reinterpret_cast<const std::int32_t*>(targets.ws.edge_bits.data());
-  const int steps_total = static_cast<int>(std::floor(r.t_max - r.t_min)) + 1;
+  const int steps_total = steps_of(r);
   alignas(64) std::int32_t found[kLanes];
   // The pixels of the lane group before; none before step 0 (INT_MIN: a cast's
   // out-of-range value, never inside the image).
-  const Lanes sign(std::numeric_limits<std::int32_t>::min());
+  constexpr std::int32_t kSign = std::numeric_limits<std::int32_t>::min();
+  const Lanes sign(kSign), W_biased(W ^ kSign), H_biased(H ^ kSign);
   Lanes px = sign, py = sign;
-  const Lanes W_biased(W ^ sign.get(0)), H_biased(H ^ sign.get(0));
   for (int k0 = 0; k0 < steps_total; k0 += kLanes) {
     // Step k visits p(t_min + k); it is skipped outside the image or on the pixel of step k - 1.
     const FloatLanes k = FloatLanes(static_cast<float>(k0)) + targets.lane_steps;
@@ -103,7 +106,7 @@ void walk(const SearchRequest& r, int W, int H, const Targets& targets, std::siz
 // is checked), its candidates are a run of ranks, no walk. False: walk.
 bool along_row(const SearchRequest& r, int W, int H, const Targets& targets, std::size_t i, SearchCandidates& c) {
   if (r.dir_y != 0.0f || (r.dir_x != 1.0f && r.dir_x != -1.0f)) return false;
-  const int steps_total = static_cast<int>(std::floor(r.t_max - r.t_min)) + 1;
+  const int steps_total = steps_of(r);
   const std::int32_t dx = r.dir_x > 0 ? 1 : -1;
   Lanes x, y, x0, y0;
   pixel_at(r, FloatLanes(r.t_min), x0, y0);
@@ -199,14 +202,13 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
 
 #pragma omp parallel
   {
-    SearchCandidates& c = ws.candidates[static_cast<std::size_t>(omp_get_thread_num())];
+    SearchCandidates& c = ws.candidates[static_cast<std::size_t>(omp_get_thread_num())].value;
 #pragma omp for schedule(dynamic, 2)
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::size_t first = b * kBlock, last = std::min(requests.size(), first + kBlock);
       std::size_t most = kLanes;  // a step finds at most one candidate; room to pad the last lane group
       for (std::size_t i = first; i < last; ++i)
-        if (requests[i].t_max >= requests[i].t_min)
-          most += static_cast<std::size_t>(std::floor(requests[i].t_max - requests[i].t_min)) + 1;
+        if (requests[i].t_max >= requests[i].t_min) most += static_cast<std::size_t>(steps_of(requests[i]));
       c.reset(most);
       for (std::size_t i = first; i < last; ++i) {
         const SearchRequest& r = requests[i];

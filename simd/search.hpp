@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "host/stages.hpp"
+#include "simd/per_thread.hpp"
 
 namespace thinobs::simd {
 
@@ -28,9 +29,9 @@ struct SearchCandidates {
 
 // Kept from call to call: no allocation once warm.
 struct SearchWorkspace {
-  std::vector<std::uint32_t> edge_bits;      // the target map's edges, a bit a pixel, raster order
-  std::vector<std::int32_t> edges_before;    // per word of edge_bits: the edges in the words before it
-  std::vector<SearchCandidates> candidates;  // per thread
+  std::vector<std::uint32_t> edge_bits;    // the target map's edges, a bit a pixel, raster order
+  std::vector<std::int32_t> edges_before;  // per word of edge_bits: the edges in the words before it
+  PerThreadVector<SearchCandidates> candidates;
 };
 
 void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,

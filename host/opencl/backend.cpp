@@ -142,8 +142,7 @@ class OpenClBackend final : public Backend {
     write("write requests", requests_.at_least(c, n * sizeof(SearchRequest)), n * sizeof(SearchRequest),
           requests.data());
     run_walks(search_, static_cast<int>(n), map.index(), map.edges(), map.raster_order ? 1 : 0, W, H, requests_(),
-              static_cast<int>(n),
-              check.ratio2(), check.cos_max2(), results_.at_least(c, n * sizeof(SearchResult)));
+              static_cast<int>(n), check.ratio2(), check.cos_max2(), results_.at_least(c, n * sizeof(SearchResult)));
     read("read results", results_(), n * sizeof(SearchResult), out.data(), CL_TRUE);
     settle();
   }
@@ -246,7 +245,9 @@ class OpenClBackend final : public Backend {
     write("write edge index", uploaded_.index.at_least(c, pixels * 4), pixels * 4, index.data);
     // Blocking: mask and index may be copies that end with this function.
     write("write edge list", uploaded_.edges.at_least(c, bytes), bytes, m.edges.data(), CL_TRUE);
-    const auto not_after = [](const EdgePixel& a, const EdgePixel& b) { return !(a.y < b.y || (a.y == b.y && a.x < b.x)); };
+    const auto not_after = [](const EdgePixel& a, const EdgePixel& b) {
+      return !(a.y < b.y || (a.y == b.y && a.x < b.x));
+    };
     uploaded_.raster_order = std::adjacent_find(m.edges.begin(), m.edges.end(), not_after) == m.edges.end();
     return uploaded_;
   }
