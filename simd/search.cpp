@@ -206,9 +206,12 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
 #pragma omp for schedule(dynamic, 2)
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::size_t first = b * kBlock, last = std::min(requests.size(), first + kBlock);
-      std::size_t most = kLanes;  // a step finds at most one candidate; room to pad the last lane group
+      // A step finds at most one candidate, and a line meets at most W + H
+      // pixels (its x and y are monotone along it); room to pad the last lane group.
+      std::size_t most = kLanes;
       for (std::size_t i = first; i < last; ++i)
-        if (requests[i].t_max >= requests[i].t_min) most += static_cast<std::size_t>(steps_of(requests[i]));
+        if (requests[i].t_max >= requests[i].t_min)
+          most += static_cast<std::size_t>(std::clamp(steps_of(requests[i]), 0, W + H));
       c.reset(most);
       for (std::size_t i = first; i < last; ++i) {
         const SearchRequest& r = requests[i];

@@ -6,6 +6,7 @@
 
 #include "equivalence.hpp"
 #include "simd/lanes.hpp"
+#include "simd/search.hpp"
 
 using namespace thinobs;
 using namespace thinobs::test;
@@ -38,3 +39,27 @@ TEST(Simd, StagesGiveTheSameWithAnyNumberOfThreads) {
   omp_set_num_threads(cores);
 }
 
+TEST(Simd, ALongSegmentTakesNoMoreRoomThanTheImageHolds) {
+  // A segment is walked step by step, but a line meets at most W + H pixels
+  // of the image: the candidate buffers must not grow with its length (a
+  // near-degenerate epipolar projection can be millions of pixels long).
+  const cv::Mat1b img = random_image(64, 48, 7);
+  EdgeMap map;
+  make_backend("ref")->edges(img, edge_plan(with_thresholds(2, 1)), map);
+  ASSERT_FALSE(map.edges.empty());
+  SearchRequest q;
+  q.origin_x = 3.2f, q.origin_y = 2.7f, q.dir_x = 0.8f, q.dir_y = 0.6f, q.t_min = 0, q.t_max = 1e7f;
+  q.gx = map.edges[0].gx, q.gy = map.edges[0].gy;
+  const std::vector<SearchRequest> requests(3, q);
+  std::vector<SearchResult> ours, reference;
+  simd::SearchWorkspace ws;
+  simd::search(map, requests, {}, ours, ws);
+  make_backend("ref")->search(map, requests, {}, reference);
+  ASSERT_EQ(ours.size(), reference.size());
+  for (std::size_t i = 0; i < ours.size(); ++i)
+    EXPECT_TRUE(ours[i].count == reference[i].count && ours[i].mean_t == reference[i].mean_t &&
+                ours[i].variance == reference[i].variance)
+        << "request " << i;
+  for (const auto& thread : ws.candidates)
+    EXPECT_LE(thread.value.edge.size(), requests.size() * (64 + 48) + simd::kLanes);
+}
