@@ -22,8 +22,8 @@ namespace thinobs::formulas {
 using std::fabs;  // with xsimd's, found by argument for lanes
 using std::sqrt;
 inline float pick(bool c, float a, float b) { return c ? a : b; }
-template <class Mask, class Lanes>
-Lanes pick(const Mask& c, const Lanes& a, const Lanes& b) {
+template <class Mask, class Batch>  // xsimd lanes: their select, found by argument
+Batch pick(const Mask& c, const Batch& a, const Batch& b) {
   return select(c, a, b);
 }
 #else
