@@ -19,6 +19,13 @@ class Backend {
   virtual bool runs_own_cpu_threads() const { return false; }
 
   virtual void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) = 0;
+  // The same in two halves, so that a device can extract a view's edges
+  // while the host does other work: start_edges, then anything but another
+  // edges call, then finish_edges with the same `out` (not to be read
+  // before; a second start drops an unfinished one). By default the first
+  // half does it all.
+  virtual void start_edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) { edges(grey, plan, out); }
+  virtual void finish_edges(EdgeMap& /*out*/) {}
   virtual void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out) = 0;
   virtual void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
                       std::vector<SearchResult>& out) = 0;

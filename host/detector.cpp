@@ -169,7 +169,6 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     plan = edge_plan(threshold_.params());
     backend_->edges(frame.left, plan, left_edges_);
   }
-  if (config_.mode == Mode::stereo) backend_->edges(frame.right, plan, right_edges_);
   threshold_.update(static_cast<int>(left_edges_.edges.size()));
   r.ms.edges = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
@@ -177,6 +176,13 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   const DistanceParams reach{static_cast<int>(std::ceil(std::max(config_.tracker.search_radius_px, config_.propagate_match_px)))};
   backend_->distance(left_edges_, reach, field_);
   r.ms.distance = ms_since(t0);
+  // The right view's edges (the left's thresholds), finished before the
+  // stereo search: a device extracts them while the host tracks.
+  if (config_.mode == Mode::stereo) {
+    t0 = std::chrono::steady_clock::now();
+    backend_->start_edges(frame.right, plan, right_edges_);
+    r.ms.edges += ms_since(t0);
+  }
 
   edges.resize(left_edges_.edges.size());
   std::vector<InverseDepth>& state = state_;
@@ -286,9 +292,14 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   r.ms.temporal = ms_since(t0);
 
   // 5. Stereo: search the right view, fuse by EKF.
-  t0 = std::chrono::steady_clock::now();
-  if (config_.mode == Mode::stereo) stereo_update(right_edges_, edges, state);
-  r.ms.stereo = ms_since(t0);
+  if (config_.mode == Mode::stereo) {
+    t0 = std::chrono::steady_clock::now();
+    backend_->finish_edges(right_edges_);
+    r.ms.edges += ms_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    stereo_update(right_edges_, edges, state);
+    r.ms.stereo = ms_since(t0);
+  }
   for (std::size_t i = 0; i < edges.size(); ++i)
     if (state[i].rho > 0) edges[i].rho = state[i].rho, edges[i].sigma = std::sqrt(state[i].variance);
 

@@ -1,7 +1,8 @@
 // What is particular to the OpenCL backend: choosing a device, falling back to
 // simd, the build log, the kernels shaped for a GPU as well as for a CPU (also
-// where linking has to cross many tiles), maps kept on the device,
-// empty images. Its equivalence with the reference: test_backend_equivalence.cpp.
+// where linking has to cross many tiles), maps kept on the device, edges
+// started and finished around other stages, empty images. Its equivalence
+// with the reference: test_backend_equivalence.cpp.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -142,6 +143,47 @@ TEST(OpenCl, MapsKeptOnTheDeviceGiveWhatTheirHostCopiesGive) {
     EXPECT_EQ(cv::countNonZero(a.nearest != b.nearest), 0) << "map " << k;
     std::vector<SearchResult> results;
     expect_same_search(*ref, *cl, m, random_requests(m, 300, rng), "map " + std::to_string(k), results);
+  }
+}
+
+TEST(OpenCl, EdgesStartedAndFinishedAroundOtherStagesEqualTheReference) {
+  // The detector starts the right view's edges, runs the left's distance
+  // transform and a search meanwhile, and finishes them for the stereo
+  // search; the image may be gone by then. Both shapes, low thresholds
+  // included (more hysteresis rounds than the first).
+  const auto ref = make_backend("ref");
+  std::mt19937 rng(11);
+  for (const auto shape : {opencl::KernelShape::cpu, opencl::KernelShape::gpu}) {
+    const std::string shape_name = shape == opencl::KernelShape::cpu ? " cpu shape" : " gpu shape";
+    const auto cl = make_opencl_backend("", shape);
+    const std::vector<cv::Mat1b> images = test_images();
+    for (std::size_t k = 0; k + 1 < images.size(); ++k)
+      for (const EdgeParams& p : {EdgeParams{}, with_thresholds(2, 1)}) {
+        const EdgePlan plan = edge_plan(p);
+        EdgeMap left, started, expected;
+        cl->edges(images[k], plan, left);
+        cv::Mat1b view = images[k + 1].clone();
+        cl->start_edges(view, plan, started);
+        view.setTo(0);
+        DistanceField field;
+        cl->distance(left, {}, field);
+        if (!left.edges.empty()) {
+          std::vector<SearchResult> results;
+          const std::string what = size_of(images[k]) + shape_name;
+          expect_same_search(*ref, *cl, left, random_requests(left, 200, rng), what, results);
+        }
+        cl->finish_edges(started);
+        ref->edges(images[k + 1], plan, expected);
+        expect_equal_maps(expected, started, size_of(images[k + 1]) + " started and finished," + shape_name);
+      }
+    // A second start drops an unfinished one, which can then not be finished.
+    EdgeMap dropped, second, expected;
+    cl->start_edges(images[0], edge_plan({}), dropped);
+    cl->start_edges(images[1], edge_plan({}), second);
+    cl->finish_edges(second);
+    ref->edges(images[1], edge_plan({}), expected);
+    expect_equal_maps(expected, second, "after a dropped start," + shape_name);
+    EXPECT_THROW(cl->finish_edges(dropped), std::logic_error);
   }
 }
 

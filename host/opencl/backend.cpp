@@ -13,6 +13,7 @@
 #include <cstring>
 #include <cstddef>
 #include <cstdlib>
+#include <stdexcept>
 #include <utility>
 
 #include "host/opencl/program.hpp"
@@ -72,27 +73,65 @@ class OpenClBackend final : public Backend {
   std::string device() const override { return p_.device.platform_name + " / " + p_.device.name; }
   bool runs_own_cpu_threads() const override { return p_.device.type == "CPU"; }
 
-  void edges(const cv::Mat1b& grey_in, const EdgePlan& plan, EdgeMap& out) override {
-    const cv::Mat1b grey = continuous(grey_in);
-    const int W = grey.cols, H = grey.rows;
-    const std::size_t pixels = grey.total();
+  void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) override {
+    start_edges(grey, plan, out);
+    finish_edges(out);
+  }
+
+  // Everything is enqueued without waiting: the blurs, the classification,
+  // a first round of hysteresis passes, the edges listed as if it sufficed.
+  void start_edges(const cv::Mat1b& grey_in, const EdgePlan& plan, EdgeMap& out) override {
+    if (started_.out) {  // started and never finished (the caller threw in between): dropped
+      queue_.finish();
+      settle();
+      started_ = {};
+    }
+    grey_in.copyTo(grey_kept_);  // the non-blocking write reads it after this returns
+    const int W = grey_kept_.cols, H = grey_kept_.rows;
+    const std::size_t pixels = grey_kept_.total();
     const cl::Context& c = p_.context;
+    out.device_tag = 0;  // out is not that map until finish_edges
+    started_ = {nullptr, W, H, &out};
     if (pixels == 0) {  // no work-items to launch
-      out.mask.create(H, W), out.index.create(H, W), out.edges.clear(), out.strong = 0, out.device_tag = 0;
+      out.mask.create(H, W), out.index.create(H, W), out.edges.clear(), out.strong = 0;
       return;
     }
     DeviceMap& map = least_recently_used();
     map.tag = 0;  // its old map is gone from here on
-    write("write image", grey_.at_least(c, pixels), pixels, grey.data);
+    started_.map = &map;
+    write("write image", grey_.at_least(c, pixels), pixels, grey_kept_.data);
     blur(plan, W, H);
     run_2d(classify_, W, H, b0_(), b1_(), W, H, plan.high_sq, plan.low_sq, level_.at_least(c, pixels),
            map.mask.at_least(c, pixels));
-    if (hysteresis(W, H, map.mask, mask_scratch_.at_least(c, pixels)) != &map.mask) std::swap(map.mask, mask_scratch_);
-    cl::Buffer& mask = map.mask();
-    run_walks(count_rows_, H, mask, level_(), W, H, row_edges_.at_least(c, H * 4), row_strong_.at_least(c, H * 4));
-    run_walks(list_edges_, H, mask, b0_(), b1_(), W, H, row_edges_(), row_strong_(),
-              static_cast<float>(EdgePlan::kGradientScale), map.index.at_least(c, pixels * 4),
-              edge_scratch_.at_least(c, pixels * sizeof(EdgePixel)), totals_.at_least(c, 8));
+    if (p_.serial_hysteresis) {
+      const int tiles = ((W + p_.tile_w - 1) / p_.tile_w) * ((H + p_.tile_h - 1) / p_.tile_h);
+      dirty_[0].at_least(c, tiles * 4), dirty_[1].at_least(c, tiles * 4);
+    } else {
+      mask_scratch_.at_least(c, pixels);
+    }
+    hysteresis_round(W, H, map, 0);
+    list_edges(W, H, map);
+  }
+
+  // Rounds of passes until the last pass of one adds nothing (listing the
+  // edges again after them), then the reads.
+  void finish_edges(EdgeMap& out) override {
+    if (started_.out != &out) throw std::logic_error("opencl backend: finish_edges for a map that was not started");
+    const Started started = started_;
+    started_ = {};
+    if (!started.map) return;  // an empty image, done in start_edges
+    DeviceMap& map = *started.map;
+    const int W = started.W, H = started.H;
+    const std::size_t pixels = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+    const cl::Context& c = p_.context;
+    int pass = kPassesPerRound;
+    bool listed = true;
+    while (grew()) {
+      hysteresis_round(W, H, map, pass);
+      pass += kPassesPerRound;
+      listed = false;
+    }
+    if (!listed) list_edges(W, H, map);
     int totals[2] = {0, 0};
     read("read edge count", totals_(), sizeof totals, totals, CL_TRUE);
     const std::size_t n = static_cast<std::size_t>(totals[0]), bytes = n * sizeof(EdgePixel);
@@ -105,7 +144,7 @@ class OpenClBackend final : public Backend {
       queue_.enqueueCopyBuffer(edge_scratch_(), map.edges.at_least(c, bytes), 0, 0, bytes, nullptr,
                                event("copy edge list"));
     read("read edge list", edge_scratch_(), bytes, out.edges.data());
-    read("read edge map", mask, pixels, out.mask.data);
+    read("read edge map", map.mask(), pixels, out.mask.data);
     read("read edge index", map.index(), pixels * 4, out.index.data, CL_TRUE);
     settle();
     keep(map, out);
@@ -268,39 +307,47 @@ class OpenClBackend final : public Backend {
            b0_.at_least(c, pixels * 2), b1_.at_least(c, pixels * 2));
   }
 
-  // Passes until one adds nothing, from the initial mask in `mask`; returns
-  // the buffer that holds the result (`mask`, or `scratch` when the passes
-  // go back and forth between the two).
-  Buffer* hysteresis(int W, int H, Buffer& mask, cl::Buffer& scratch) {
-    const cl::Context& c = p_.context;
-    cl::Buffer& changed = changed_.at_least(c, 4);
-    const int zero = 0;
-    if (p_.serial_hysteresis) {  // in place, a work-group a tile so that the cores share them out
-      const int tiles = ((W + p_.tile_w - 1) / p_.tile_w) * ((H + p_.tile_h - 1) / p_.tile_h);
-      dirty_[0].at_least(c, tiles * 4), dirty_[1].at_least(c, tiles * 4);
-      for (int pass = 0;; ++pass) {
-        int grew = 0;
-        write("write hysteresis flag", changed, 4, &zero);
-        set_args(hysteresis_.kernel, 0, level_(), mask(), W, H, pass == 0 ? 1 : 0, changed, dirty_[pass % 2](),
+  // Hysteresis goes in rounds of kPassesPerRound passes, with the flag of a
+  // round's last pass read after it; rounds repeat until that pass adds
+  // nothing. A round trip to the device costs more than a pass with nothing
+  // to do (the serial kernel skips clean tiles), and a pass after a stable
+  // one adds nothing, so the result is that of passes until stable.
+  static constexpr int kPassesPerRound = 3;
+  // One round from pass `first`, from and into map.mask.
+  void hysteresis_round(int W, int H, DeviceMap& map, int first) {
+    cl::Buffer& changed = changed_.at_least(p_.context, 4);
+    static const int zero = 0;  // read by a non-blocking write after this returns
+    for (int pass = first; pass < first + kPassesPerRound; ++pass) {
+      if (pass == first + kPassesPerRound - 1) write("write hysteresis flag", changed, 4, &zero);
+      if (p_.serial_hysteresis) {  // in place, a work-group a tile so that the cores share them out
+        const int tiles = ((W + p_.tile_w - 1) / p_.tile_w) * ((H + p_.tile_h - 1) / p_.tile_h);
+        set_args(hysteresis_.kernel, 0, level_(), map.mask(), W, H, pass == 0 ? 1 : 0, changed, dirty_[pass % 2](),
                  dirty_[1 - pass % 2]());
         queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, cl::NDRange(tiles), cl::NDRange(1), nullptr,
                                     event(hysteresis_.name.c_str()));
-        read("read hysteresis flag", changed, 4, &grew, CL_TRUE);
-        if (!grew) return &mask;
+      } else {  // from one buffer into the other
+        set_args(hysteresis_.kernel, 0, level_(), map.mask(), W, H, mask_scratch_(), changed);
+        queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange,
+                                    cl::NDRange(round_up(W, p_.tile_w), round_up(H, p_.tile_h)),
+                                    cl::NDRange(p_.tile_w, p_.tile_h), nullptr, event(hysteresis_.name.c_str()));
+        std::swap(map.mask, mask_scratch_);  // the enqueued kernel keeps its buffers
       }
     }
-    const cl::NDRange global(round_up(W, p_.tile_w), round_up(H, p_.tile_h)), local(p_.tile_w, p_.tile_h);
-    cl::Buffer* from = &mask();
-    cl::Buffer* to = &scratch;
-    for (;;) {
-      int grew = 0;
-      write("write hysteresis flag", changed, 4, &zero);
-      set_args(hysteresis_.kernel, 0, level_(), *from, W, H, *to, changed);
-      queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, global, local, nullptr, event(hysteresis_.name.c_str()));
-      read("read hysteresis flag", changed, 4, &grew, CL_TRUE);
-      std::swap(from, to);
-      if (!grew) return from == &mask() ? &mask : nullptr;
-    }
+  }
+  // Did the last pass enqueued add a pixel?
+  bool grew() {
+    int flag = 0;
+    read("read hysteresis flag", changed_(), 4, &flag, CL_TRUE);
+    return flag != 0;
+  }
+  // The edge counts a row, then the list in raster order and the index map.
+  void list_edges(int W, int H, DeviceMap& map) {
+    const cl::Context& c = p_.context;
+    const std::size_t pixels = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+    run_walks(count_rows_, H, map.mask(), level_(), W, H, row_edges_.at_least(c, H * 4), row_strong_.at_least(c, H * 4));
+    run_walks(list_edges_, H, map.mask(), b0_(), b1_(), W, H, row_edges_(), row_strong_(),
+              static_cast<float>(EdgePlan::kGradientScale), map.index.at_least(c, pixels * 4),
+              edge_scratch_.at_least(c, pixels * sizeof(EdgePixel)), totals_.at_least(c, 8));
   }
 
   const opencl::Program& p_;
@@ -317,6 +364,13 @@ class OpenClBackend final : public Backend {
   DeviceMap uploaded_;
   std::uint64_t uses_ = 0;
   std::pair<Buffer, std::vector<int>> taps0_, taps1_;
+  cv::Mat1b grey_kept_;
+  // The view whose edges were started and are not finished.
+  struct Started {
+    DeviceMap* map = nullptr;
+    int W = 0, H = 0;
+    const EdgeMap* out = nullptr;
+  } started_;
 };
 
 }  // namespace
