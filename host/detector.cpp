@@ -251,21 +251,46 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     // Each old edge's landing over the cores; then, in order, who takes each new edge.
     const int n = static_cast<int>(previous_.size());
     moved_.resize(previous_.size());
-#pragma omp parallel for schedule(static) if (glue_threads_)
-    for (int i = 0; i < n; ++i) {
-      const DetectedEdge& e = previous_[i];
-      Moved& m = moved_[i];
-      m.onto = -1;
-      if (!(e.rho > 0)) continue;
-      const Propagated p = propagate({double(e.sx), double(e.sy)}, {e.rho, e.sigma * e.sigma}, T, geometry_,
-                                     config_.process_sigma);
-      if (!p.valid) continue;
-      const int ix = static_cast<int>(std::lround(p.pixel.x())), iy = static_cast<int>(std::lround(p.pixel.y()));
-      if (ix < 0 || iy < 0 || ix >= geometry_.width || iy >= geometry_.height) continue;
-      if (field_.squared(iy, ix) > radius_sq) continue;
-      const int j = field_.nearest(iy, ix);
-      if (j < 0 || !gradients_agree(e.gx, e.gy, edges[j].gx, edges[j].gy, cos_max)) continue;
-      m.onto = j, m.estimate = p.estimate;
+    const int W = geometry_.width;
+    const int* squared = field_.squared.ptr<int>(0);
+    const int* nearest = field_.nearest.ptr<int>(0);
+#pragma omp parallel if (glue_threads_)
+    {
+      // First where each lands (the pixel, kept in `onto`), then the field and
+      // the new edges read there, those of a few edges ahead fetched early: the
+      // landings scatter over the field (7 MB at 1280x720), and every read
+      // there had waited for memory.
+#pragma omp for schedule(static)
+      for (int i = 0; i < n; ++i) {
+        const DetectedEdge& e = previous_[i];
+        Moved& m = moved_[i];
+        m.onto = -1;
+        if (!(e.rho > 0)) continue;
+        const Propagated p = propagate({double(e.sx), double(e.sy)}, {e.rho, e.sigma * e.sigma}, T, geometry_,
+                                       config_.process_sigma);
+        if (!p.valid) continue;
+        const int ix = static_cast<int>(std::lround(p.pixel.x())), iy = static_cast<int>(std::lround(p.pixel.y()));
+        if (ix < 0 || iy < 0 || ix >= W || iy >= geometry_.height) continue;
+        m.onto = iy * W + ix, m.estimate = p.estimate;
+      }
+      constexpr int kFieldAhead = 16, kEdgeAhead = 8;
+#pragma omp for schedule(static)
+      for (int i = 0; i < n; ++i) {
+        if (i + kFieldAhead < n && moved_[i + kFieldAhead].onto >= 0) {
+          __builtin_prefetch(squared + moved_[i + kFieldAhead].onto);
+          __builtin_prefetch(nearest + moved_[i + kFieldAhead].onto);
+        }
+        if (i + kEdgeAhead < n && moved_[i + kEdgeAhead].onto >= 0 && nearest[moved_[i + kEdgeAhead].onto] >= 0)
+          __builtin_prefetch(&edges[static_cast<std::size_t>(nearest[moved_[i + kEdgeAhead].onto])]);
+        Moved& m = moved_[i];
+        if (m.onto < 0) continue;
+        const int at = m.onto;
+        m.onto = -1;
+        if (squared[at] > radius_sq) continue;
+        const int j = nearest[at];
+        if (j < 0 || !gradients_agree(previous_[i].gx, previous_[i].gy, edges[j].gx, edges[j].gy, cos_max)) continue;
+        m.onto = j;
+      }
     }
     for (int i = 0; i < n; ++i) {
       const Moved& m = moved_[i];

@@ -60,9 +60,16 @@ bool mark_edges(const EdgeMap& map, SearchWorkspace& ws) {
 struct Targets {
   const SearchWorkspace& ws;
   const int* index;  // the index map, for maps not in raster order
+  const EdgePixel* edges;
   bool by_rank;      // the edge list is in raster order: an edge's index is its rank among the bits
   FloatLanes lane_steps;
   std::int32_t edge_at(std::int32_t at) const { return by_rank ? rank(at) : index[at]; }
+  // A candidate found: its edge is fetched while the block's other walks run
+  // (the list is over a megabyte at 1280x720, and the checks gather from it).
+  void add(std::int32_t e, std::int32_t request, SearchCandidates& c) const {
+    __builtin_prefetch(edges + e);
+    c.add(e, request);
+  }
   // Edges at pixels before `at` (raster order).
   std::int32_t rank(std::int32_t at) const {
     const std::uint32_t earlier = ws.edge_bits[at >> 5] & ((1u << (at & 31)) - 1u);
@@ -97,7 +104,7 @@ void walk(const SearchRequest& r, int W, int H, const Targets& targets, std::siz
     unsigned bits = lane_bits(visit && ((word >> (offset & Lanes(31))) & Lanes(1)) != Lanes(0));
     if (!bits) continue;
     offset.store_aligned(found);
-    for (; bits; bits &= bits - 1) c.add(targets.edge_at(found[__builtin_ctz(bits)]), static_cast<std::int32_t>(i));
+    for (; bits; bits &= bits - 1) targets.add(targets.edge_at(found[__builtin_ctz(bits)]), static_cast<std::int32_t>(i), c);
   }
 }
 
@@ -195,7 +202,7 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
   const bool by_rank = mark_edges(target, ws);
   alignas(64) float steps[kLanes];
   for (int k = 0; k < kLanes; ++k) steps[k] = static_cast<float>(k);
-  const Targets targets{ws, target.index.ptr<int>(0), by_rank, FloatLanes::load_aligned(steps)};
+  const Targets targets{ws, target.index.ptr<int>(0), target.edges.data(), by_rank, FloatLanes::load_aligned(steps)};
   const ref::CandidateCheck check(params);
   const std::size_t blocks = (requests.size() + kBlock - 1) / kBlock;
   ws.candidates.resize(static_cast<std::size_t>(omp_get_max_threads()));
