@@ -61,7 +61,7 @@ struct Targets {
   const SearchWorkspace& ws;
   const int* index;  // the index map, for maps not in raster order
   const EdgePixel* edges;
-  bool by_rank;      // the edge list is in raster order: an edge's index is its rank among the bits
+  bool by_rank;  // the edge list is in raster order: an edge's index is its rank among the bits
   FloatLanes lane_steps;
   std::int32_t edge_at(std::int32_t at) const { return by_rank ? rank(at) : index[at]; }
   // A candidate found: its edge is fetched while the block's other walks run
@@ -104,7 +104,8 @@ void walk(const SearchRequest& r, int W, int H, const Targets& targets, std::siz
     unsigned bits = lane_bits(visit && ((word >> (offset & Lanes(31))) & Lanes(1)) != Lanes(0));
     if (!bits) continue;
     offset.store_aligned(found);
-    for (; bits; bits &= bits - 1) targets.add(targets.edge_at(found[__builtin_ctz(bits)]), static_cast<std::int32_t>(i), c);
+    for (; bits; bits &= bits - 1)
+      targets.add(targets.edge_at(found[__builtin_ctz(bits)]), static_cast<std::int32_t>(i), c);
   }
 }
 
