@@ -184,13 +184,18 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     r.ms.edges += ms_since(t0);
   }
 
+  // The per-edge loops of this function run over the cores too: 40,000 edges
+  // at 1280x720, a few megabytes to write a frame.
+  const int n_edges = static_cast<int>(left_edges_.edges.size());
   edges.resize(left_edges_.edges.size());
   std::vector<InverseDepth>& state = state_;
-  state.assign(edges.size(), InverseDepth{0, 0});
-  for (std::size_t i = 0; i < edges.size(); ++i) {
+  state.resize(edges.size());
+#pragma omp parallel for schedule(static) if (glue_threads_)
+  for (int i = 0; i < n_edges; ++i) {
     const EdgePixel& e = left_edges_.edges[i];
     edges[i] = DetectedEdge{};
     edges[i].x = e.x, edges[i].y = e.y, edges[i].sx = e.sx, edges[i].sy = e.sy, edges[i].gx = e.gx, edges[i].gy = e.gy;
+    state[i] = InverseDepth{0, 0};
   }
 
   // 2. Tracking of the previous frame's edges, started at the prior.
@@ -325,7 +330,8 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     stereo_update(right_edges_, edges, state);
     r.ms.stereo = ms_since(t0);
   }
-  for (std::size_t i = 0; i < edges.size(); ++i)
+#pragma omp parallel for schedule(static) if (glue_threads_)
+  for (int i = 0; i < n_edges; ++i)
     if (state[i].rho > 0) edges[i].rho = state[i].rho, edges[i].sigma = std::sqrt(state[i].variance);
 
   // 6. Labelling and alarms.
@@ -360,7 +366,9 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   r.alarm = r.vision_alarm || r.sonar_alarm;
   r.ms.labelling = ms_since(t0);
 
-  previous_ = edges;
+  previous_.resize(edges.size());
+#pragma omp parallel for schedule(static) if (glue_threads_)
+  for (int i = 0; i < n_edges; ++i) previous_[i] = edges[i];
   const std::size_t keep = std::max(1, config_.mode == Mode::mono ? config_.mono_temporal_frames : config_.temporal_frames);
   PastFrame now;
   if (past_.size() >= keep) {  // recycle the oldest buffers
