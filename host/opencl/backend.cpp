@@ -103,12 +103,6 @@ class OpenClBackend final : public Backend {
     blur(plan, W, H);
     run_2d(classify_, W, H, b0_(), b1_(), W, H, plan.high_sq, plan.low_sq, level_.at_least(c, pixels),
            map.mask.at_least(c, pixels));
-    if (p_.serial_hysteresis) {
-      const int tiles = ((W + p_.tile_w - 1) / p_.tile_w) * ((H + p_.tile_h - 1) / p_.tile_h);
-      dirty_[0].at_least(c, tiles * 4), dirty_[1].at_least(c, tiles * 4);
-    } else {
-      mask_scratch_.at_least(c, pixels);
-    }
     hysteresis_round(W, H, map, 0);
     list_edges(W, H, map);
   }
@@ -315,12 +309,17 @@ class OpenClBackend final : public Backend {
   static constexpr int kPassesPerRound = 3;
   // One round from pass `first`, from and into map.mask.
   void hysteresis_round(int W, int H, DeviceMap& map, int first) {
-    cl::Buffer& changed = changed_.at_least(p_.context, 4);
+    const cl::Context& c = p_.context;
+    cl::Buffer& changed = changed_.at_least(c, 4);
     static const int zero = 0;  // read by a non-blocking write after this returns
+    const int tiles = ((W + p_.tile_w - 1) / p_.tile_w) * ((H + p_.tile_h - 1) / p_.tile_h);
+    if (p_.serial_hysteresis)
+      dirty_[0].at_least(c, tiles * 4), dirty_[1].at_least(c, tiles * 4);
+    else
+      mask_scratch_.at_least(c, static_cast<std::size_t>(W) * static_cast<std::size_t>(H));
     for (int pass = first; pass < first + kPassesPerRound; ++pass) {
       if (pass == first + kPassesPerRound - 1) write("write hysteresis flag", changed, 4, &zero);
       if (p_.serial_hysteresis) {  // in place, a work-group a tile so that the cores share them out
-        const int tiles = ((W + p_.tile_w - 1) / p_.tile_w) * ((H + p_.tile_h - 1) / p_.tile_h);
         set_args(hysteresis_.kernel, 0, level_(), map.mask(), W, H, pass == 0 ? 1 : 0, changed, dirty_[pass % 2](),
                  dirty_[1 - pass % 2]());
         queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, cl::NDRange(tiles), cl::NDRange(1), nullptr,
