@@ -141,6 +141,30 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
   }
 }
 
+const EdgeMap& Detector::earlier_map(PastFrame& past) {
+  EdgeMap& map = earlier_edges_;
+  if (earlier_number_ == past.number) return map;
+  const int W = geometry_.width, H = geometry_.height;
+  if (map.mask.rows != H || map.mask.cols != W) {
+    map.mask.create(H, W), map.index.create(H, W);
+    map.mask.setTo(0), map.index.setTo(-1);
+    map.edges.clear();
+  }
+  for (const EdgePixel& e : map.edges) map.mask(e.y, e.x) = 0, map.index(e.y, e.x) = -1;
+  // The list moves into the map (the past frame is not searched again once
+  // a later one is); its pixels set again, the map equals the one the
+  // backend made, and so may keep its device copy's tag.
+  std::swap(map.edges, past.edges);
+  for (std::size_t i = 0; i < map.edges.size(); ++i) {
+    const EdgePixel& e = map.edges[i];
+    map.mask(e.y, e.x) = 255, map.index(e.y, e.x) = static_cast<int>(i);
+  }
+  map.strong = past.strong;
+  map.device_tag = past.device_tag;
+  earlier_number_ = past.number;
+  return map;
+}
+
 FrameResult Detector::process(const StereoInput& frame) {
   FrameResult r;
   process(frame, r);
@@ -316,8 +340,8 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   const Eigen::Isometry3d T_new_start = past_.empty() ? T : T * past_.back().T_frame_start;
   if (have_previous_ && pose_usable && previous_t_ != frame.t) {
     // Forward motion gives one frame little parallax: look a few frames back.
-    const PastFrame& earlier = past_.front();
-    temporal_update(earlier.edges, T_new_start * earlier.T_frame_start.inverse(), edges, state);
+    PastFrame& earlier = past_.front();
+    temporal_update(earlier_map(earlier), T_new_start * earlier.T_frame_start.inverse(), edges, state);
   }
   r.ms.temporal = ms_since(t0);
 
@@ -371,11 +395,14 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   for (int i = 0; i < n_edges; ++i) previous_[i] = edges[i];
   const std::size_t keep = std::max(1, config_.mode == Mode::mono ? config_.mono_temporal_frames : config_.temporal_frames);
   PastFrame now;
-  if (past_.size() >= keep) {  // recycle the oldest buffers
+  if (past_.size() >= keep) {  // recycle the oldest list's buffer
     now = std::move(past_.front());
     past_.pop_front();
   }
-  std::swap(now.edges, left_edges_);
+  std::swap(now.edges, left_edges_.edges);
+  now.number = frame_number_++;
+  now.strong = left_edges_.strong;
+  now.device_tag = left_edges_.device_tag;
   now.T_frame_start = T_new_start;
   past_.push_back(std::move(now));
   previous_t_ = frame.t;

@@ -7,6 +7,7 @@
 // their inverse depths -> stereo search in [u - 2 sigma_u, u + 2 sigma_u]
 // (the whole row for a new edge) fused by EKF -> labelling -> alarms.
 #include <chrono>
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -137,13 +138,26 @@ class Detector {
   std::vector<DetectedEdge> previous_;
   Eigen::Isometry3d last_motion_ = Eigen::Isometry3d::Identity();
   double last_dt_ = 0;
-  // The last frames' edge maps (newest last) for the temporal search, each
-  // with its pose in a frame fixed at the start (p_frame = T_frame_start p_start).
+  // The last frames' edges (newest last) for the temporal search, each with
+  // its pose in a frame fixed at the start (p_frame = T_frame_start p_start).
+  // A past frame keeps its edge list only (raster order) and the tag of the
+  // backend's device copy; the maps are rebuilt from the list into
+  // `earlier_edges_` when the frame is searched. Whole maps kept (4.6 MB a
+  // frame at 1280x720, ten frames in mono) had every frame's edges written
+  // into buffers long out of cache (docs/PERFORMANCE.md).
   struct PastFrame {
-    EdgeMap edges;
+    std::int64_t number = 0;
+    std::vector<EdgePixel> edges;
+    int strong = 0;
+    std::uint64_t device_tag = 0;
     Eigen::Isometry3d T_frame_start = Eigen::Isometry3d::Identity();
   };
   std::deque<PastFrame> past_;
+  std::int64_t frame_number_ = 0;
+  // The map of the past frame numbered `earlier_number_` (-1: none yet).
+  const EdgeMap& earlier_map(PastFrame& past);
+  EdgeMap earlier_edges_;
+  std::int64_t earlier_number_ = -1;
   // Buffers reused from frame to frame.
   EdgeMap left_edges_, right_edges_;
   DistanceField field_;
