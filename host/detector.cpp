@@ -150,14 +150,21 @@ const EdgeMap& Detector::earlier_map(PastFrame& past) {
     map.mask.setTo(0), map.index.setTo(-1);
     map.edges.clear();
   }
-  for (const EdgePixel& e : map.edges) map.mask(e.y, e.x) = 0, map.index(e.y, e.x) = -1;
+  const int old_n = static_cast<int>(map.edges.size());
+#pragma omp parallel for schedule(static) if (glue_threads_)
+  for (int i = 0; i < old_n; ++i) {
+    const EdgePixel& e = map.edges[i];
+    map.mask(e.y, e.x) = 0, map.index(e.y, e.x) = -1;
+  }
   // The list moves into the map (the past frame is not searched again once
   // a later one is); its pixels set again, the map equals the one the
   // backend made, and so may keep its device copy's tag.
   std::swap(map.edges, past.edges);
-  for (std::size_t i = 0; i < map.edges.size(); ++i) {
+  const int n = static_cast<int>(map.edges.size());
+#pragma omp parallel for schedule(static) if (glue_threads_)
+  for (int i = 0; i < n; ++i) {
     const EdgePixel& e = map.edges[i];
-    map.mask(e.y, e.x) = 255, map.index(e.y, e.x) = static_cast<int>(i);
+    map.mask(e.y, e.x) = 255, map.index(e.y, e.x) = i;
   }
   map.strong = past.strong;
   map.device_tag = past.device_tag;
