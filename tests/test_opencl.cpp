@@ -1,8 +1,8 @@
 // What is particular to the OpenCL backend: choosing a device, falling back to
 // simd, the build log, the kernels shaped for a GPU as well as for a CPU (also
 // where linking has to cross many tiles), maps kept on the device, edges
-// started and finished around other stages, empty images. Its equivalence
-// with the reference: test_backend_equivalence.cpp.
+// started and finished around other stages, none uploaded by the detector,
+// empty images. Its equivalence with the reference: test_backend_equivalence.cpp.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -143,6 +143,43 @@ TEST(OpenCl, MapsKeptOnTheDeviceGiveWhatTheirHostCopiesGive) {
     EXPECT_EQ(cv::countNonZero(a.nearest != b.nearest), 0) << "map " << k;
     std::vector<SearchResult> results;
     expect_same_search(*ref, *cl, m, random_requests(m, 300, rng), "map " + std::to_string(k), results);
+  }
+}
+
+TEST(OpenCl, TheDetectorUploadsNoMapItsBackendMade) {
+  // Every map the detector searches or transforms was made by its backend
+  // and still on the device: the right view, and the earlier frame the
+  // temporal search looks back to (4 frames in stereo, 10 in mono). Seen in
+  // the profile: no command wrote an edge map.
+  const Sequence seq = Sequence::open(generated("cable", 30));
+  const MotionPriorSource priors(seq.geometry().T_B_C, seq.odometry(), seq.imu(),
+                                 seq.imu_sensor() ? seq.imu_sensor()->T_BS : Eigen::Isometry3d::Identity());
+  for (const Mode mode : {Mode::stereo, Mode::mono}) {
+    DetectorConfig config;
+    config.backend = "opencl";
+    config.mode = mode;
+    setenv(kProfileVariable, "1", 1);
+    Detector det(config, seq.geometry());
+    unsetenv(kProfileVariable);
+    ASSERT_EQ(det.backend().name(), "opencl");
+    FrameResult r;
+    std::optional<Timestamp> previous;
+    for (std::size_t i = 0; i < seq.frame_count(); ++i) {
+      const auto frame = seq.load(i);
+      ASSERT_TRUE(frame) << "frame " << i;
+      StereoInput in;
+      in.t = frame->t, in.left = frame->left;
+      if (mode == Mode::stereo) in.right = frame->right;
+      if (previous) in.prior = priors.between(*previous, frame->t);
+      det.process(in, r);
+      previous = frame->t;
+    }
+    long searches = 0;
+    for (const DeviceTime& d : opencl_device_times(det.backend())) {
+      EXPECT_NE(d.what, "write edge map") << (mode == Mode::mono ? "mono: " : "stereo: ") << d.commands << " uploads";
+      if (d.what == "search_segments") searches = d.commands;
+    }
+    EXPECT_GE(searches, 25);  // in mono, the temporal search in nearly every frame
   }
 }
 

@@ -96,7 +96,7 @@ class OpenClBackend final : public Backend {
       out.mask.create(H, W), out.index.create(H, W), out.edges.clear(), out.strong = 0;
       return;
     }
-    DeviceMap& map = least_recently_used();
+    DeviceMap& map = oldest();
     map.tag = 0;  // its old map is gone from here on
     started_.map = &map;
     write("write image", grey_.at_least(c, pixels), pixels, grey_kept_.data);
@@ -235,7 +235,7 @@ class OpenClBackend final : public Backend {
   // An edge map on the device: its mask, index and list, and what identifies
   // the host map it is a copy of.
   struct DeviceMap {
-    std::uint64_t tag = 0, last_used = 0;
+    std::uint64_t tag = 0;  // 0: none; tags grow, so the least is the map made longest ago
     int W = 0, H = 0;
     std::size_t n = 0;
     EdgePixel first{}, last{};
@@ -243,17 +243,19 @@ class OpenClBackend final : public Backend {
     Buffer mask, index, edges;
   };
 
-  // The maps edges() made stay on the device, the least recently used making
-  // room: the distance transform and the searches (into the right view and
-  // earlier frames) then upload no map.
-  DeviceMap& least_recently_used() {
+  // The maps edges() made stay on the device, the one made longest ago
+  // making room: the distance transform and the searches (into the right
+  // view and the frame the temporal search looks back to) then upload no
+  // map. (Least recently used had let the maps searched in the last frames,
+  // never searched again, outlive the one searched next: mono uploaded its
+  // earlier frame every frame.)
+  DeviceMap& oldest() {
     return *std::min_element(resident_.begin(), resident_.end(),
-                             [](const DeviceMap& a, const DeviceMap& b) { return a.last_used < b.last_used; });
+                             [](const DeviceMap& a, const DeviceMap& b) { return a.tag < b.tag; });
   }
   void keep(DeviceMap& map, EdgeMap& out) {
     static std::atomic<std::uint64_t> tags{0};  // unique in the process, whichever backend made the map
     map.tag = out.device_tag = ++tags;
-    map.last_used = ++uses_;
     map.W = out.mask.cols, map.H = out.mask.rows, map.n = out.edges.size();
     map.raster_order = true;  // list_edges writes the rows in order
     if (map.n) map.first = out.edges.front(), map.last = out.edges.back();
@@ -267,7 +269,6 @@ class OpenClBackend final : public Backend {
     for (DeviceMap& d : resident_)
       if (m.device_tag != 0 && d.tag == m.device_tag && d.W == m.mask.cols && d.H == m.mask.rows && d.n == m.edges.size() &&
           (d.n == 0 || (same_pixel(d.first, m.edges.front()) && same_pixel(d.last, m.edges.back())))) {
-        d.last_used = ++uses_;
         return d;
       }
     const cl::Context& c = p_.context;
@@ -358,10 +359,10 @@ class OpenClBackend final : public Backend {
       distance_rows_, search_;
   Buffer grey_, rows_[2], b0_, b1_, level_, mask_scratch_, dirty_[2], changed_, row_edges_, row_strong_, totals_,
       edge_scratch_, col_sq_, col_row_, squared_, nearest_, requests_, results_;
-  // Enough for the detector's maps: both views and the earlier frames the temporal search looks into.
+  // Enough for the detector's maps: the last frames' left views as far back
+  // as the temporal search looks (11 in mono, 10 frames back), the right view.
   std::array<DeviceMap, 12> resident_;
   DeviceMap uploaded_;
-  std::uint64_t uses_ = 0;
   std::pair<Buffer, std::vector<int>> taps0_, taps1_;
   cv::Mat1b grey_kept_;
   // The view whose edges were started and are not finished.
