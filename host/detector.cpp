@@ -379,17 +379,19 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   LabelParams label_params = config_.labels;
   if (config_.mode == Mode::mono) label_params.depth_sigma_th = config_.mono_depth_sigma_th, label_params.t_th = config_.mono_t_th;
   std::vector<bool>& obstacle = obstacle_;
-  label_obstacles(label_in, geometry_, config_.volume, label_params, obstacle);
+  const int labelled = label_obstacles(label_in, geometry_, config_.volume, label_params, obstacle, label_workspace_);
+  // The alarm and the nearest obstacle come from Algorithm 1's labels (the
+  // grown ones' depths are vaguer); the mask and the count hold all.
   double nearest = 1e30;
   for (std::size_t k = 0; k < which.size(); ++k) {
     if (!obstacle[k]) continue;
     DetectedEdge& e = edges[which[k]];
     e.obstacle = true;
     ++r.obstacle_edges;
-    nearest = std::min(nearest, geometry_.back_project(e.sx, e.sy, 1.0 / e.rho).norm());
+    if (!label_workspace_.grown[k]) nearest = std::min(nearest, geometry_.back_project(e.sx, e.sy, 1.0 / e.rho).norm());
   }
-  if (r.obstacle_edges) r.nearest_obstacle_m = nearest;
-  r.vision_alarm = r.obstacle_edges >= config_.labels.alarm_edges;
+  if (labelled) r.nearest_obstacle_m = nearest;
+  r.vision_alarm = labelled >= config_.labels.alarm_edges;
   if (sonar_) {
     for (const SonarReading& s : frame.sonar) sonar_->add(s);
     r.sonar_alarm = sonar_->alarm();

@@ -179,6 +179,7 @@ class Detector {
   std::vector<std::size_t> labelled_;          // which edge a label input belongs to
   std::vector<LabelEdge> label_in_;
   std::vector<bool> obstacle_;
+  LabelWorkspace label_workspace_;
 };
 
 }  // namespace thinobs

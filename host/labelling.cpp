@@ -1,22 +1,83 @@
 #include "host/labelling.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 namespace thinobs {
 
-void label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry& g, const Volume& volume,
-                     const LabelParams& p, std::vector<bool>& obstacle) {
-  obstacle.assign(edges.size(), false);
-  int count = 0;
+namespace {
+
+constexpr int kGrowPasses = 16;  // a chain of joining edges grows by up to grow_cells cells a pass
+
+// An edge with its depth under a bound on its sigma (in metres), in S.
+bool in_volume(const LabelEdge& e, double depth_sigma_th, const RectifiedGeometry& g, const Volume& volume) {
+  return e.rho > 0 && e.sigma < depth_sigma_th * e.rho * e.rho &&
+         volume.contains(g.back_project(e.x, e.y, 1.0 / e.rho));
+}
+
+// Growth: the cells' sums of labelled depths, and the edges that may join.
+void start_growth(const std::vector<LabelEdge>& edges, const RectifiedGeometry& g, const Volume& volume,
+                  const LabelParams& p, const std::vector<bool>& obstacle, LabelWorkspace& ws) {
+  ws.depth_sum.create((g.height + p.n_t - 1) / p.n_t, (g.width + p.n_t - 1) / p.n_t);
+  ws.count.create(ws.depth_sum.size());
+  ws.depth_sum.setTo(0.0), ws.count.setTo(0);
+  ws.candidates.clear();
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const LabelEdge& e = edges[i];
-    if (!(e.rho > 0) || !(e.sigma < p.depth_sigma_th * e.rho * e.rho) || !(e.frames > p.t_th)) continue;
-    if (!volume.contains(g.back_project(e.x, e.y, 1.0 / e.rho))) continue;
-    obstacle[i] = true;
-    ++count;
+    if (obstacle[i]) {
+      ws.depth_sum(e.y / p.n_t, e.x / p.n_t) += 1.0 / e.rho, ++ws.count(e.y / p.n_t, e.x / p.n_t);
+    } else if (e.frames >= p.t_th && in_volume(e, p.grow_sigma_factor * p.depth_sigma_th, g, volume)) {
+      ws.candidates.push_back(i);
+    }
   }
+}
+
+// Does a candidate lie at the depth of the labels within grow_cells cells?
+bool agrees(const LabelEdge& e, const LabelParams& p, const LabelWorkspace& ws) {
+  const double depth = 1.0 / e.rho, tolerance = p.grow_agree_sigmas * e.sigma * depth * depth;
+  const int cx = e.x / p.n_t, cy = e.y / p.n_t, r = p.grow_cells;
+  for (int y = std::max(0, cy - r); y <= std::min(ws.count.rows - 1, cy + r); ++y)
+    for (int x = std::max(0, cx - r); x <= std::min(ws.count.cols - 1, cx + r); ++x)
+      if (ws.count(y, x) > 0 && std::abs(ws.depth_sum(y, x) / ws.count(y, x) - depth) < tolerance) return true;
+  return false;
+}
+
+}  // namespace
+
+int label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry& g, const Volume& volume,
+                    const LabelParams& p, std::vector<bool>& obstacle, LabelWorkspace& ws) {
+  obstacle.assign(edges.size(), false);
+  ws.grown.assign(edges.size(), false);
+  int count = 0;
+  for (std::size_t i = 0; i < edges.size(); ++i)
+    if (edges[i].frames > p.t_th && in_volume(edges[i], p.depth_sigma_th, g, volume)) obstacle[i] = true, ++count;
   // Few: probably no obstacle; many: surely one. Only in between is filtering worth its time.
   if (count >= p.cnt_l && count <= p.cnt_h) filter_small_components(edges, obstacle, g.width, g.height, p);
+  count = static_cast<int>(std::count(obstacle.begin(), obstacle.end(), true));
+  if (count == 0 || p.grow_sigma_factor <= 0) return count;
+  start_growth(edges, g, volume, p, obstacle, ws);
+  // Each pass joins the candidates next to the labels so far (decided on
+  // the sums before the pass); a bound on passes bounds the time.
+  for (int pass = 0; pass < kGrowPasses && !ws.candidates.empty(); ++pass) {
+    ws.joining.clear();
+    std::size_t waiting = 0;  // the candidates that stay, moved to the front
+    for (std::size_t k = 0; k < ws.candidates.size(); ++k) {
+      const std::size_t i = ws.candidates[k];
+      if (agrees(edges[i], p, ws))
+        ws.joining.push_back(i);
+      else
+        ws.candidates[waiting++] = i;
+    }
+    if (ws.joining.empty()) break;
+    ws.candidates.resize(waiting);
+    for (std::size_t i : ws.joining) {
+      const LabelEdge& e = edges[i];
+      obstacle[i] = true, ws.grown[i] = true;
+      ws.depth_sum(e.y / p.n_t, e.x / p.n_t) += 1.0 / e.rho, ++ws.count(e.y / p.n_t, e.x / p.n_t);
+    }
+  }
+  return count;
 }
 
 void filter_small_components(const std::vector<LabelEdge>& edges, std::vector<bool>& obstacle, int width, int height,

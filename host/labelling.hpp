@@ -4,6 +4,17 @@
 // and its 3-D point lies in S; when the count is between cnt_l and cnt_h,
 // small connected groups of obstacle edges are dropped.
 //
+// Then the labels grow: an edge in S one frame short of t_th or up to
+// grow_sigma_factor times less certain joins them when labels within
+// grow_cells cells lie at its depth (their mean depth within
+// grow_agree_sigmas of its depth sigmas), repeated while edges join. A thin
+// obstacle's outline comes into view piece by piece and its far-off depths
+// are vaguer (a horizontal cable's most of all): growth marks those pieces
+// once the rest of it is confirmed. The alarm and the nearest obstacle come
+// from Algorithm 1's labels only, so they stay on their evidence
+// (RESULTS.md: on the standard set label recall 0.73 -> 0.78, precision
+// 0.94 -> 0.93, alarms unchanged).
+//
 // "Certain" is a bound on the depth's sigma in metres (sigma_rho / rho^2),
 // where the paper bounds the inverse depth's (sigma_th): whether an edge lies
 // in S is a question in metres, and a fixed sigma_rho asks 4.5 times more of
@@ -11,6 +22,7 @@
 // sigma_th of 0.05 1/m at S's far end (1.5 m); nearer edges may be less
 // certain in inverse depth (RESULTS.md: on the standard set label recall
 // 0.64 -> 0.71, hit rate 0.92 -> 0.95, false alarms 1.5 % both).
+#include <opencv2/core.hpp>
 #include <vector>
 
 #include "host/types.hpp"
@@ -30,6 +42,9 @@ struct LabelParams {
   // or wall texture had up to 19 on the standard set, at 320 as at 640 wide,
   // while a thin obstacle inside S spans 100 px and more even at 320 wide.
   int alarm_edges = 30;
+  double grow_sigma_factor = 3;  // growth: a joining edge's depth sigma under this times depth_sigma_th (0: no growth)
+  int grow_cells = 2;            // ... with labels within this many cells (of n_t px) either way
+  double grow_agree_sigmas = 2;  // ... whose mean depth is within this many of its depth sigmas
 };
 
 struct LabelEdge {
@@ -39,13 +54,24 @@ struct LabelEdge {
   int frames = 0;       // t: frames the edge was matched in
 };
 
-// One flag per edge, into `obstacle` (its buffer reused).
-void label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry& g, const Volume& volume,
-                     const LabelParams& p, std::vector<bool>& obstacle);
+// Buffers reused from call to call, and which labels came from growth.
+struct LabelWorkspace {
+  std::vector<bool> grown;  // per edge: labelled by growth, not by Algorithm 1
+  cv::Mat1d depth_sum;      // per cell of n_t px: the labelled edges' depths summed
+  cv::Mat1i count;          // ... and counted
+  std::vector<std::size_t> candidates, joining;
+};
+
+// One flag per edge, into `obstacle` (its buffer reused), ws.grown telling
+// the grown ones; returns how many are Algorithm 1's labels (what the vision
+// alarm counts).
+int label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry& g, const Volume& volume,
+                    const LabelParams& p, std::vector<bool>& obstacle, LabelWorkspace& ws);
 inline std::vector<bool> label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry& g,
                                          const Volume& volume, const LabelParams& p) {
   std::vector<bool> obstacle;
-  label_obstacles(edges, g, volume, p, obstacle);
+  LabelWorkspace ws;
+  label_obstacles(edges, g, volume, p, obstacle, ws);
   return obstacle;
 }
 

@@ -1,4 +1,4 @@
-// Algorithm 1 on a constructed edge list.
+// Algorithm 1 and the labels' growth on constructed edge lists.
 #include <gtest/gtest.h>
 
 #include "fixtures.hpp"
@@ -29,8 +29,10 @@ TEST(Labelling, StableEdgesInsideTheVolumeAreObstacles) {
   e.push_back(at(320, 400, 1.0));                // 0.32 m below the camera: under y_max? y = 0.32 > 0.27
   e.push_back(at(100, 240, 1.0));                // 0.44 m to the left: outside x
   e.push_back(at(300, 250, 1.0, 0.2));           // uncertain
-  e.push_back(at(301, 250, 1.0, 0.01, 2));       // seen in only t_th frames
-  const auto o = label_obstacles(e, geometry(), kVolume, {});
+  e.push_back(at(301, 250, 1.0, 0.01, 1));       // seen in only t_th frames
+  LabelParams p;
+  p.grow_sigma_factor = 0;  // Algorithm 1 alone
+  const auto o = label_obstacles(e, geometry(), kVolume, p);
   for (int i = 0; i < 60; ++i) EXPECT_TRUE(o[i]) << i;
   for (std::size_t i = 60; i < e.size(); ++i) EXPECT_FALSE(o[i]) << i;
 }
@@ -71,4 +73,34 @@ TEST(Labelling, NeighboursWithinNtJoinOneComponent) {
   filter_small_components(spread, os, 640, 480, {});
   for (bool b : oc) EXPECT_TRUE(b);
   for (bool b : os) EXPECT_FALSE(b);
+}
+
+TEST(Labelling, LabelsGrowIntoEdgesNextToThemAtTheirDepth) {
+  // The wire's confirmed edges, then its continuation to the right seen in
+  // one frame only (t_th) with a vaguer depth: a chain 4 px (a cell) a step.
+  auto e = wire();
+  for (int x = 312; x < 360; x += 4) e.push_back(at(x, 240, 1.0, 0.2, 1));  // sigma_z 0.2 m, under 3 x 0.11
+  const std::size_t chain_end = e.size();
+  e.push_back(at(280, 246, 1.3, 0.05, 1));    // next to the wire but 0.3 m behind it: 3.5 of its sigmas (0.085 m)
+  e.push_back(at(281, 246, 1.0, 0.4, 1));     // at its depth but too vague (0.4 m)
+  e.push_back(at(282, 246, 1.0, 0.01, 0));    // never matched
+  e.push_back(at(250, 260, 1.0, 0.01, 1));    // 20 px (5 cells) below the wire: beyond grow_cells
+  e.push_back(at(282, 248, 2.0, 0.01, 1));    // outside S (too far), whatever its neighbours
+  LabelWorkspace ws;
+  std::vector<bool> o;
+  EXPECT_EQ(label_obstacles(e, geometry(), kVolume, {}, o, ws), 60) << "the alarm's count: the labels before growth";
+  for (std::size_t i = 0; i < chain_end; ++i) {
+    EXPECT_TRUE(o[i]) << "edge " << i << " at x " << e[i].x;
+    EXPECT_EQ(ws.grown[i], i >= 60) << "edge " << i << ": grown, or Algorithm 1's";
+  }
+  for (std::size_t i = chain_end; i < e.size(); ++i) EXPECT_FALSE(o[i]) << "edge " << i;
+  // No confirmed label, no growth: the chain alone stays unlabelled.
+  const std::vector<LabelEdge> alone(e.begin() + 60, e.begin() + static_cast<std::ptrdiff_t>(chain_end));
+  EXPECT_EQ(label_obstacles(alone, geometry(), kVolume, {}, o, ws), 0);
+  for (bool b : o) EXPECT_FALSE(b);
+  // Off, the chain is not labelled either.
+  LabelParams off;
+  off.grow_sigma_factor = 0;
+  label_obstacles(e, geometry(), kVolume, off, o, ws);
+  for (std::size_t i = 60; i < e.size(); ++i) EXPECT_FALSE(o[i]) << "edge " << i;
 }
