@@ -16,23 +16,6 @@ bool in_volume(const LabelEdge& e, double depth_sigma_th, const RectifiedGeometr
          volume.contains(g.back_project(e.x, e.y, 1.0 / e.rho));
 }
 
-// Growth: the cells' sums of labelled depths, and the edges that may join.
-void start_growth(const std::vector<LabelEdge>& edges, const RectifiedGeometry& g, const Volume& volume,
-                  const LabelParams& p, const std::vector<bool>& obstacle, LabelWorkspace& ws) {
-  ws.depth_sum.create((g.height + p.n_t - 1) / p.n_t, (g.width + p.n_t - 1) / p.n_t);
-  ws.count.create(ws.depth_sum.size());
-  ws.depth_sum.setTo(0.0), ws.count.setTo(0);
-  ws.candidates.clear();
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    const LabelEdge& e = edges[i];
-    if (obstacle[i]) {
-      ws.depth_sum(e.y / p.n_t, e.x / p.n_t) += 1.0 / e.rho, ++ws.count(e.y / p.n_t, e.x / p.n_t);
-    } else if (e.frames >= p.t_th && in_volume(e, p.grow_sigma_factor * p.depth_sigma_th, g, volume)) {
-      ws.candidates.push_back(i);
-    }
-  }
-}
-
 // Does a candidate lie at the depth of the labels within grow_cells cells?
 bool agrees(const LabelEdge& e, const LabelParams& p, const LabelWorkspace& ws) {
   const double depth = 1.0 / e.rho, tolerance = p.grow_agree_sigmas * e.sigma * depth * depth;
@@ -49,14 +32,44 @@ int label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry
                     const LabelParams& p, std::vector<bool>& obstacle, LabelWorkspace& ws) {
   obstacle.assign(edges.size(), false);
   ws.grown.assign(edges.size(), false);
-  int count = 0;
-  for (std::size_t i = 0; i < edges.size(); ++i)
-    if (edges[i].frames > p.t_th && in_volume(edges[i], p.depth_sigma_th, g, volume)) obstacle[i] = true, ++count;
+  ws.candidates.clear();
+  // One test of S an edge, under the wider of the two sigma bounds: the
+  // edges that may be labels or may grow into them.
+  const double growth_th = std::max(1.0, p.grow_sigma_factor) * p.depth_sigma_th;
+  ws.labels.clear();
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const LabelEdge& e = edges[i];
+    if (e.frames < p.t_th || !in_volume(e, growth_th, g, volume)) continue;
+    const double bound = e.rho * e.rho * p.depth_sigma_th;
+    if (e.frames > p.t_th && e.sigma < bound)
+      obstacle[i] = true, ws.labels.push_back(i);
+    else if (e.sigma < p.grow_sigma_factor * bound)
+      ws.candidates.push_back(i);
+  }
+  int count = static_cast<int>(ws.labels.size());
   // Few: probably no obstacle; many: surely one. Only in between is filtering worth its time.
-  if (count >= p.cnt_l && count <= p.cnt_h) filter_small_components(edges, obstacle, g.width, g.height, p);
-  count = static_cast<int>(std::count(obstacle.begin(), obstacle.end(), true));
+  if (count >= p.cnt_l && count <= p.cnt_h) {
+    filter_small_components(edges, obstacle, g.width, g.height, p);
+    count = static_cast<int>(std::count(obstacle.begin(), obstacle.end(), true));
+  }
   if (count == 0 || p.grow_sigma_factor <= 0) return count;
-  start_growth(edges, g, volume, p, obstacle, ws);
+  // Growth. The labels the filter dropped may grow back, as candidates (in edge order).
+  if (count < static_cast<int>(ws.labels.size())) {
+    for (std::size_t i : ws.labels)
+      if (!obstacle[i]) ws.candidates.push_back(i);
+    std::sort(ws.candidates.begin(), ws.candidates.end());
+  }
+  // The cells' sums of labelled depths; the touched cells are cleared after.
+  ws.depth_sum.create((g.height + p.n_t - 1) / p.n_t, (g.width + p.n_t - 1) / p.n_t);
+  if (ws.count.size() != ws.depth_sum.size()) ws.count.create(ws.depth_sum.size()), ws.count.setTo(0), ws.depth_sum.setTo(0.0);
+  ws.touched.clear();
+  const auto add = [&](const LabelEdge& e) {
+    const int cx = e.x / p.n_t, cy = e.y / p.n_t;
+    if (ws.count(cy, cx)++ == 0) ws.touched.push_back({cx, cy});
+    ws.depth_sum(cy, cx) += 1.0 / e.rho;
+  };
+  for (std::size_t i = 0; i < edges.size(); ++i)
+    if (obstacle[i]) add(edges[i]);
   // Each pass joins the candidates next to the labels so far (decided on
   // the sums before the pass); a bound on passes bounds the time.
   for (int pass = 0; pass < kGrowPasses && !ws.candidates.empty(); ++pass) {
@@ -71,12 +84,9 @@ int label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry
     }
     if (ws.joining.empty()) break;
     ws.candidates.resize(waiting);
-    for (std::size_t i : ws.joining) {
-      const LabelEdge& e = edges[i];
-      obstacle[i] = true, ws.grown[i] = true;
-      ws.depth_sum(e.y / p.n_t, e.x / p.n_t) += 1.0 / e.rho, ++ws.count(e.y / p.n_t, e.x / p.n_t);
-    }
+    for (std::size_t i : ws.joining) obstacle[i] = true, ws.grown[i] = true, add(edges[i]);
   }
+  for (const cv::Point& c : ws.touched) ws.count(c.y, c.x) = 0, ws.depth_sum(c.y, c.x) = 0.0;
   return count;
 }
 

@@ -58,8 +58,9 @@ struct LabelEdge {
 struct LabelWorkspace {
   std::vector<bool> grown;  // per edge: labelled by growth, not by Algorithm 1
   cv::Mat1d depth_sum;      // per cell of n_t px: the labelled edges' depths summed
-  cv::Mat1i count;          // ... and counted
-  std::vector<std::size_t> candidates, joining;
+  cv::Mat1i count;          // ... and counted (both zero between calls)
+  std::vector<cv::Point> touched;
+  std::vector<std::size_t> labels, candidates, joining;
 };
 
 // One flag per edge, into `obstacle` (its buffer reused), ws.grown telling
