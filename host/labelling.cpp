@@ -59,9 +59,10 @@ int label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry
       if (!obstacle[i]) ws.candidates.push_back(i);
     std::sort(ws.candidates.begin(), ws.candidates.end());
   }
-  // The cells' sums of labelled depths; the touched cells are cleared after.
-  ws.depth_sum.create((g.height + p.n_t - 1) / p.n_t, (g.width + p.n_t - 1) / p.n_t);
-  if (ws.count.size() != ws.depth_sum.size()) ws.count.create(ws.depth_sum.size()), ws.count.setTo(0), ws.depth_sum.setTo(0.0);
+  // The cells' sums of labelled depths, zero between calls: the touched
+  // cells are cleared at the end.
+  const cv::Size cells((g.width + p.n_t - 1) / p.n_t, (g.height + p.n_t - 1) / p.n_t);
+  if (ws.count.size() != cells) ws.count = cv::Mat1i::zeros(cells), ws.depth_sum = cv::Mat1d::zeros(cells);
   ws.touched.clear();
   const auto add = [&](const LabelEdge& e) {
     const int cx = e.x / p.n_t, cy = e.y / p.n_t;
