@@ -31,7 +31,8 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"threshold", "low_over_high", &c.threshold.low_over_high, "the weak threshold as a share of the strong one"},
       {"threshold", "min_high", &c.threshold.min_high, "lowest strong threshold the controller may set"},
       {"threshold", "max_high", &c.threshold.max_high, "highest strong threshold the controller may set"},
-      {"threshold", "gain", &c.threshold.gain, "exponent of the correction (count / target)^gain"},
+      {"threshold", "gain", &c.threshold.gain, "exponent of the correction (count / target)^gain, at most"},
+      {"threshold", "min_gain", &c.threshold.min_gain, "the smallest it halves to when the count crosses the target"},
       {"search", "max_angle_deg", &c.search.max_angle_deg, "gradient directions of a match agree within this"},
       {"search", "max_magnitude_ratio", &c.search.max_magnitude_ratio, "gradient magnitudes of a match within this factor"},
       {"tracker", "search_radius_px", &c.tracker.search_radius_px, "a warped edge matches the nearest new edge within this"},
@@ -136,6 +137,8 @@ bool load_config(const std::filesystem::path& file, DetectorConfig& config) {
   const Volume& v = config.volume;
   if (volume && !(v.x_min < v.x_max && v.y_min < v.y_max && v.z_min < v.z_max))
     throw InputError::at(file, 0, "volume needs x_min < x_max, y_min < y_max and z_min < z_max");
+  const ThresholdControl& t = config.threshold;
+  if (!(0 < t.min_gain && t.min_gain <= t.gain)) throw InputError::at(file, 0, "threshold needs 0 < min_gain <= gain");
   return volume;
 }
 

@@ -1,7 +1,8 @@
 #include <gtest/gtest.h>
 
-#include <opencv2/imgproc.hpp>
+#include <cmath>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "host/backend.hpp"
 #include "host/edge_threshold.hpp"
@@ -35,4 +36,43 @@ TEST(EdgeThreshold, FollowsTheTargetEdgeCountOnAnImage) {
   }
   EXPECT_NEAR(count, 3000, 600);
   EXPECT_DOUBLE_EQ(t.params().low_threshold, 0.5 * t.params().high_threshold);
+}
+
+namespace {
+
+// A scene whose edge count falls with the fourth power of the threshold
+// (sensor noise just under it), scaled by `scene`: the count the controller sees.
+int steep_count(const EdgeThreshold& t, double scene) {
+  return static_cast<int>(std::lround(scene * 10000 * std::pow(10.0 / t.params().high_threshold, 4)));
+}
+
+}  // namespace
+
+TEST(EdgeThreshold, SettlesWhereTheCountFallsSteeply) {
+  // A fixed step of (count / target)^0.5 overshoots here by as much as it
+  // corrects: the count would swing between two values for ever.
+  ThresholdControl c;
+  c.target_edges = 10000;
+  EdgeParams start;
+  start.high_threshold = 13;
+  EdgeThreshold t(start, c);
+  for (int frame = 0; frame < 20; ++frame) t.update(steep_count(t, 1.0));
+  for (int frame = 0; frame < 5; ++frame) {
+    EXPECT_NEAR(steep_count(t, 1.0), 10000, 200) << "frame " << frame;
+    t.update(steep_count(t, 1.0));
+  }
+}
+
+TEST(EdgeThreshold, FollowsAChangingSceneAfterSettling) {
+  // Settled (its step small), then the scene doubles its edges at every
+  // threshold: the step grows back, and the count returns within 10 % in a few frames.
+  ThresholdControl c;
+  c.target_edges = 10000;
+  EdgeParams start;
+  start.high_threshold = 13;
+  EdgeThreshold t(start, c);
+  for (int frame = 0; frame < 20; ++frame) t.update(steep_count(t, 1.0));
+  int frames = 0;
+  for (; frames < 10 && std::abs(steep_count(t, 2.0) - 10000) > 1000; ++frames) t.update(steep_count(t, 2.0));
+  EXPECT_LE(frames, 5);
 }
