@@ -31,16 +31,16 @@ __kernel void distance_columns(__global const uchar* mask, int W, int H, int R2,
     intV above = (intV)(-1);
     for (int y = 0; y < H; ++y) {
       above = select(above, (intV)(y), convert_intV(vloadV(0, mask + y * W + x0)) != 0);
-      vstoreV(above, 0, col_row + y * W + x0);
+      STORE_V(intV, above, col_row, y * W + x0);
     }
     intV below = (intV)(-1);
     for (int y = H - 1; y >= 0; --y) {
       below = select(below, (intV)(y), convert_intV(vloadV(0, mask + y * W + x0)) != 0);
       intV row = vloadV(0, col_row + y * W + x0);
       row = select(row, below, (below >= 0) & ((row < 0) | (below - (intV)(y) < (intV)(y) - row)));
-      vstoreV(row, 0, col_row + y * W + x0);
+      STORE_V(intV, row, col_row, y * W + x0);
       const intV d = (intV)(y) - row;
-      vstoreV(select(d * d, (intV)(FAR_SQUARED), (row < 0) | (d * d > R2)), 0, col_sq + y * W + x0);
+      STORE_V(intV, select(d * d, (intV)(FAR_SQUARED), (row < 0) | (d * d > R2)), col_sq, y * W + x0);
     }
     return;
   }

@@ -19,16 +19,17 @@ __kernel void blur_rows(__global const uchar* grey, int W, int H, __constant int
   if (x0 >= W || y >= H) return;
   __global const uchar* row = grey + y * W;
 #if PIXELS_PER_ITEM > 1
-  const int reach = max(radius0, radius1);
-  if (x0 >= reach && x0 + PIXELS_PER_ITEM + reach <= W) {
-    intV sum0 = (intV)(0), sum1 = (intV)(0);
-    for (int k = -reach; k <= reach; ++k) {
-      const intV v = convert_intV(vloadV(0, row + x0 + k));
-      if (k >= -radius0 && k <= radius0) sum0 += taps0[k + radius0] * v;
-      if (k >= -radius1 && k <= radius1) sum1 += taps1[k + radius1] * v;
+  if (x0 + PIXELS_PER_ITEM <= W) {
+    // The taps are symmetric: the pixels at -k and +k share a multiplication.
+    const intV centre = grey_row_vector(row, x0, W);
+    intV sum0 = taps0[radius0] * centre, sum1 = taps1[radius1] * centre;
+    for (int k = 1; k <= max(radius0, radius1); ++k) {
+      const intV pair = grey_row_vector(row, x0 - k, W) + grey_row_vector(row, x0 + k, W);
+      if (k <= radius0) sum0 += taps0[radius0 + k] * pair;
+      if (k <= radius1) sum1 += taps1[radius1 + k] * pair;
     }
-    vstoreV(convert_ushortV(sum0), 0, rows0 + y * W + x0);
-    vstoreV(convert_ushortV(sum1), 0, rows1 + y * W + x0);
+    STORE_V(ushortV, convert_ushortV(sum0), rows0, y * W + x0);
+    STORE_V(ushortV, convert_ushortV(sum1), rows1, y * W + x0);
     return;
   }
 #endif
@@ -52,7 +53,7 @@ static inline void column_sums(__global const ushort* rows, int W, int H, int x0
   intV sum = (intV)(0);
   for (int k = -radius; k <= radius; ++k)
     sum += taps[k + radius] * convert_intV(vloadV(0, rows + clamp_index(y + k, H) * W + x0));
-  vstoreV(convert_ushortV((sum + (1 << (BLUR_SHIFT - 1))) >> BLUR_SHIFT), 0, blurred + y * W + x0);
+  STORE_V(ushortV, convert_ushortV((sum + (1 << (BLUR_SHIFT - 1))) >> BLUR_SHIFT), blurred, y * W + x0);
 }
 #endif
 
@@ -120,18 +121,22 @@ __kernel void classify(__global const ushort* b0, __global const ushort* b1, int
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
   if (x0 >= W || y >= H) return;
 #if PIXELS_PER_ITEM > 1
-  if (x0 >= 1 && x0 + PIXELS_PER_ITEM + 1 <= W) {
-    const int i = y * W + x0, up = clamp_index(y - 1, H) * W + x0, down = clamp_index(y + 1, H) * W + x0;
+  if (x0 + PIXELS_PER_ITEM <= W) {
+    // Beside the image's left and right ends a pixel's neighbour is itself
+    // (no crossing; the gradient's clamp).
+    const int row = y * W, up = clamp_index(y - 1, H) * W, down = clamp_index(y + 1, H) * W, i = row + x0;
     const intV d = dog_v(b0, b1, i);
-    intV crossing = takes_crossing(d, dog_v(b0, b1, i - 1), 0) | takes_crossing(d, dog_v(b0, b1, i + 1), 1);
-    if (y > 0) crossing |= takes_crossing(d, dog_v(b0, b1, up), 0);
-    if (y + 1 < H) crossing |= takes_crossing(d, dog_v(b0, b1, down), 1);
-    const intV gx = convert_intV(vloadV(0, b0 + i + 1)) - convert_intV(vloadV(0, b0 + i - 1));
-    const intV gy = convert_intV(vloadV(0, b0 + down)) - convert_intV(vloadV(0, b0 + up));
+    const intV left0 = blur_row_vector(b0 + row, x0 - 1, W), right0 = blur_row_vector(b0 + row, x0 + 1, W);
+    intV crossing = takes_crossing(d, blur_row_vector(b1 + row, x0 - 1, W) - left0, 0) |
+                    takes_crossing(d, blur_row_vector(b1 + row, x0 + 1, W) - right0, 1);
+    if (y > 0) crossing |= takes_crossing(d, dog_v(b0, b1, up + x0), 0);
+    if (y + 1 < H) crossing |= takes_crossing(d, dog_v(b0, b1, down + x0), 1);
+    const intV gx = right0 - left0;
+    const intV gy = convert_intV(vloadV(0, b0 + down + x0)) - convert_intV(vloadV(0, b0 + up + x0));
     const intV m2 = gx * gx + gy * gy;
     const intV l = crossing & select(select((intV)(0), (intV)(1), m2 >= low_sq), (intV)(2), m2 >= high_sq);
-    vstoreV(convert_ucharV(l), 0, level + i);
-    vstoreV(convert_ucharV(select((intV)(0), (intV)(255), l == 2)), 0, mask + i);
+    STORE_V(ucharV, convert_ucharV(l), level, i);
+    STORE_V(ucharV, convert_ucharV(select((intV)(0), (intV)(255), l == 2)), mask, i);
     return;
   }
 #endif
@@ -288,7 +293,7 @@ __kernel void list_edges(__global const uchar* mask, __global const ushort* b0, 
 #if PIXELS_PER_ITEM > 1
     // A vector of the row at a time while it holds no edge (most of a row).
     if (x + PIXELS_PER_ITEM <= W && !any(convert_intV(vloadV(0, mask + row + x)) != 0)) {
-      vstoreV((intV)(-1), 0, index + row + x);
+      STORE_V(intV, (intV)(-1), index, row + x);
       x += PIXELS_PER_ITEM - 1;
       continue;
     }

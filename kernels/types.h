@@ -41,5 +41,26 @@ static inline int clamp_index(int v, int n) { return v < 0 ? 0 : (v >= n ? n - 1
 #define convert_intV CAT(convert_int, PIXELS_PER_ITEM)
 #define convert_ushortV CAT(convert_ushort, PIXELS_PER_ITEM)
 #define convert_ucharV CAT(convert_uchar, PIXELS_PER_ITEM)
+// A vector's store at element i of a buffer. PoCL 3.1 makes a vstoreN one
+// store a component; through a vector pointer it is one instruction, which
+// needs the vector's alignment: a buffer starts aligned to at least 128 bytes
+// (CL_DEVICE_MEM_BASE_ADDR_ALIGN is at least a long16), so an index that is
+// a multiple of PIXELS_PER_ITEM is aligned for vectors of 8-byte components and less.
+#define STORE_V(vtype, value, buffer, i)                                                \
+  do {                                                                                   \
+    if ((i) % PIXELS_PER_ITEM == 0) *(__global vtype*)((buffer) + (i)) = (value);        \
+    else vstoreV((value), 0, (buffer) + (i));                                            \
+  } while (0)
+// PIXELS_PER_ITEM pixels of a row from x on, as ints, the row's ends
+// replicated where they reach past it (a border's clamp, as ref/ does it per pixel).
+#define DEFINE_ROW_VECTOR(name, type)                                                    \
+  static inline intV name(__global const type* row, int x, int W) {                     \
+    if (x >= 0 && x + PIXELS_PER_ITEM <= W) return convert_intV(vloadV(0, row + x));   \
+    type v[PIXELS_PER_ITEM];                                                             \
+    for (int j = 0; j < PIXELS_PER_ITEM; ++j) v[j] = row[clamp_index(x + j, W)];         \
+    return convert_intV(vloadV(0, v));                                                   \
+  }
+DEFINE_ROW_VECTOR(grey_row_vector, uchar)
+DEFINE_ROW_VECTOR(blur_row_vector, ushort)
 __constant int kLane[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
 #endif
