@@ -50,9 +50,10 @@ static inline ushort column_sum(__global const ushort* rows, int W, int H, int x
 #if PIXELS_PER_ITEM > 1
 static inline void column_sums(__global const ushort* rows, int W, int H, int x0, int y, __constant int* taps,
                                int radius, __global ushort* blurred) {
-  intV sum = (intV)(0);
-  for (int k = -radius; k <= radius; ++k)
-    sum += taps[k + radius] * convert_intV(vloadV(0, rows + clamp_index(y + k, H) * W + x0));
+  intV sum = taps[radius] * convert_intV(vloadV(0, rows + y * W + x0));
+  for (int k = 1; k <= radius; ++k)  // symmetric taps, as in the rows
+    sum += taps[radius + k] * (convert_intV(vloadV(0, rows + clamp_index(y - k, H) * W + x0)) +
+                               convert_intV(vloadV(0, rows + clamp_index(y + k, H) * W + x0)));
   STORE_V(ushortV, convert_ushortV((sum + (1 << (BLUR_SHIFT - 1))) >> BLUR_SHIFT), blurred, y * W + x0);
 }
 #endif
@@ -180,9 +181,16 @@ __kernel void hysteresis_pass(__global const uchar* level, __global uchar* mask,
   ushort stack[TILE_W * TILE_H];
   int top = 0, added = 0;
   if (first_pass) {
-    for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x)
+    for (int y = y0; y < y1; ++y) {
+      int x = x0;
+      for (; x + 16 <= x1; x += 16) {  // most of a tile has no strong pixel: 16 bytes a test
+        if (!any(vload16(0, mask + y * W + x) != (uchar16)(0))) continue;
+        for (int u = x; u < x + 16; ++u)
+          if (mask[y * W + u]) stack[top++] = (ushort)((y - y0) * TILE_W + (u - x0));
+      }
+      for (; x < x1; ++x)
         if (mask[y * W + x]) stack[top++] = (ushort)((y - y0) * TILE_W + (x - x0));
+    }
   }
   // The border: candidates touching a mark outside the tile.
   for (int y = y0; y < y1; ++y)
