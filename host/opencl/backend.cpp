@@ -154,9 +154,9 @@ class OpenClBackend final : public Backend {
     if (pixels == 0) return;
     DeviceMap& map = on_device(edges);
     const int column_items = (W + p_.pixels_per_item - 1) / p_.pixels_per_item;
-    run_walks(distance_columns_, column_items, map.mask(), W, H, R * R, col_sq_.at_least(c, pixels * 4),
-              col_row_.at_least(c, pixels * 4));
-    run_2d(distance_rows_, W, H, col_sq_(), col_row_(), map.index(), W, H, R, squared_.at_least(c, pixels * 4),
+    run_walks(distance_columns_, column_items, map.mask(), map.index(), W, H, R * R, col_sq_.at_least(c, pixels * 4),
+              col_row_.at_least(c, pixels * 4), col_edge_.at_least(c, pixels * 4));
+    run_2d(distance_rows_, W, H, col_sq_(), col_edge_(), W, H, R, squared_.at_least(c, pixels * 4),
            nearest_.at_least(c, pixels * 4));
     read("read distances", squared_(), pixels * 4, out.squared.data);
     read("read nearest edges", nearest_(), pixels * 4, out.nearest.data, CL_TRUE);
@@ -358,7 +358,7 @@ class OpenClBackend final : public Backend {
   Kernel blur_rows_, blur_columns_, classify_, hysteresis_, count_rows_, list_edges_, distance_columns_,
       distance_rows_, search_;
   Buffer grey_, rows_[2], b0_, b1_, level_, mask_scratch_, dirty_[2], changed_, row_edges_, row_strong_, totals_,
-      edge_scratch_, col_sq_, col_row_, squared_, nearest_, requests_, results_;
+      edge_scratch_, col_sq_, col_row_, col_edge_, squared_, nearest_, requests_, results_;
   // Enough for the detector's maps: the last frames' left views as far back
   // as the temporal search looks (11 in mono, 10 frames back), the right view.
   std::array<DeviceMap, 12> resident_;
