@@ -326,3 +326,36 @@ __kernel void list_edges(__global const uchar* mask, __global const ushort* b0, 
     edges[n++] = e;
   }
 }
+
+// The map as one bit a pixel (rows of (W + 31) / 32 words) and, before each
+// word, the edges before it in raster order, one work-item a row: what the
+// search tests (search.cl's Target).
+static inline uint bits_of_16(__global const uchar* mask) {
+  const int16 on = convert_int16(vload16(0, mask)) != (int16)(0);
+  const int16 v = on & (int16)(1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768);
+  const int8 a = v.lo + v.hi;
+  const int4 b = a.lo + a.hi;
+  const int2 c = b.lo + b.hi;
+  return (uint)(c.x + c.y);
+}
+
+__kernel void edge_bits(__global const uchar* mask, int W, int H, __global const int* row_edges, __global uint* bits,
+                        __global int* before) {
+  const int y = get_global_id(0);
+  if (y >= H) return;
+  int n = 0;
+  for (int j = 0; j < y; ++j) n += row_edges[j];
+  const int words = (W + 31) / 32;
+  for (int w = 0; w < words; ++w) {
+    const int x0 = w * 32;
+    uint b = 0;
+    if (x0 + 32 <= W) {
+      b = bits_of_16(mask + y * W + x0) | (bits_of_16(mask + y * W + x0 + 16) << 16);
+    } else {
+      for (int x = x0; x < W; ++x) b |= (uint)(mask[y * W + x] != 0) << (x - x0);
+    }
+    bits[y * words + w] = b;
+    before[y * words + w] = n;
+    n += (int)popcount(b);
+  }
+}

@@ -13,9 +13,28 @@ static inline void consider_edge(__global const EdgePixel* edges, int e, const S
     summary_add(n, mean, m2, position_on_line(r->origin_x, r->origin_y, r->dir_x, r->dir_y, c.sx, c.sy, c.gx, c.gy));
 }
 
-static inline void consider(__global const int* index, __global const EdgePixel* edges, int W, int x, int y,
-                            const SearchRequest* r, float ratio2, float cos_max2, float* n, float* mean, float* m2) {
-  const int e = index[y * W + x];
+// Where the walk finds the target map's edges. With its list in raster
+// order (every map the edges kernels made) a 32nd of the index map's bytes
+// does: one bit a pixel (list_edges' edge_bits), an edge's index its rank
+// among them, and the bits along an epipolar line stay in cache where the
+// index map's rows would not.
+typedef struct {
+  __global const int* index;   // the index map (a list not in raster order)
+  __global const uint* bits;   // else rows of `words` words of 32 pixels' bits
+  __global const int* before;  // and the edges before each word
+  int W, words, raster_order;
+} Target;
+
+static inline int edge_at(const Target* t, int x, int y) {
+  if (!t->raster_order) return t->index[y * t->W + x];
+  const int w = y * t->words + (x >> 5);
+  const uint word = t->bits[w], bit = 1u << (x & 31);
+  return (word & bit) ? t->before[w] + (int)popcount(word & (bit - 1u)) : -1;
+}
+
+static inline void consider(const Target* t, __global const EdgePixel* edges, int x, int y, const SearchRequest* r,
+                            float ratio2, float cos_max2, float* n, float* mean, float* m2) {
+  const int e = edge_at(t, x, y);
   if (e >= 0) consider_edge(edges, e, r, ratio2, cos_max2, n, mean, m2);
 }
 
@@ -24,9 +43,8 @@ static inline void consider(__global const int* index, __global const EdgePixel*
 // gives and which is checked here: its edges are a run of the raster-order
 // list, from the first edge found from one end of the row segment to the
 // last found from the other. 0: not such a request, walk it.
-static inline int along_row(__global const int* index, __global const EdgePixel* edges, int W, int H,
-                            const SearchRequest* r, int steps, float ratio2, float cos_max2, float* n, float* mean,
-                            float* m2) {
+static inline int along_row(const Target* t, __global const EdgePixel* edges, int W, int H, const SearchRequest* r,
+                            int steps, float ratio2, float cos_max2, float* n, float* mean, float* m2) {
   if (r->dir_y != 0.0f || (r->dir_x != 1.0f && r->dir_x != -1.0f)) return 0;
   const int dx = r->dir_x > 0.0f ? 1 : -1;
   const int x0 = (int)floor(r->origin_x + r->t_min * r->dir_x + 0.5f);
@@ -47,8 +65,8 @@ static inline int along_row(__global const int* index, __global const EdgePixel*
   const int x1 = x0 + (steps - 1) * dx;
   const int lo = max(0, min(x0, x1)), hi = min(W - 1, max(x0, x1));
   int first = -1, last = -1;
-  for (int x = lo; x <= hi && first < 0; ++x) first = index[y * W + x];
-  for (int x = hi; x >= lo && last < 0; --x) last = index[y * W + x];
+  for (int x = lo; x <= hi && first < 0; ++x) first = edge_at(t, x, y);
+  for (int x = hi; x >= lo && last < 0; --x) last = edge_at(t, x, y);
   if (first < 0) return 1;
   if (dx > 0)
     for (int e = first; e <= last; ++e) consider_edge(edges, e, r, ratio2, cos_max2, n, mean, m2);
@@ -57,15 +75,16 @@ static inline int along_row(__global const int* index, __global const EdgePixel*
   return 1;
 }
 
-__kernel void search_segments(__global const int* index, __global const EdgePixel* edges, int raster_order, int W,
-                              int H, __global const SearchRequest* requests, int n_requests, float ratio2,
+__kernel void search_segments(__global const int* index, __global const uint* bits, __global const int* before,
+                              __global const EdgePixel* edges, int raster_order, int W, int H, __global const SearchRequest* requests, int n_requests, float ratio2,
                               float cos_max2, __global SearchResult* results) {
   const int i = get_global_id(0);
   if (i >= n_requests) return;
   const SearchRequest r = requests[i];
   float n = 0.0f, mean = 0.0f, m2 = 0.0f;
   const int steps = r.t_max >= r.t_min ? (int)floor(r.t_max - r.t_min) + 1 : 0;
-  if (steps > 0 && !(raster_order && along_row(index, edges, W, H, &r, steps, ratio2, cos_max2, &n, &mean, &m2))) {
+  const Target target = {index, bits, before, W, (W + 31) / 32, raster_order};
+  if (steps > 0 && !(raster_order && along_row(&target, edges, W, H, &r, steps, ratio2, cos_max2, &n, &mean, &m2))) {
 #if PIXELS_PER_ITEM > 1
     // Step k visits p(t_min + k) rounded half up, unless it is outside the
     // image or the pixel of step k - 1 (a line's pixels never come back).
@@ -86,7 +105,7 @@ __kernel void search_segments(__global const int* index, __global const EdgePixe
       vstoreV(y, 0, ys);
       vstoreV(visit, 0, vs);
       for (int j = 0; j < PIXELS_PER_ITEM; ++j)
-        if (vs[j]) consider(index, edges, W, xs[j], ys[j], &r, ratio2, cos_max2, &n, &mean, &m2);
+        if (vs[j]) consider(&target, edges, xs[j], ys[j], &r, ratio2, cos_max2, &n, &mean, &m2);
     }
 #else
     int last_x = -1, last_y = -1;
@@ -98,7 +117,7 @@ __kernel void search_segments(__global const int* index, __global const EdgePixe
       if (x == last_x && y == last_y) continue;
       last_x = x;
       last_y = y;
-      consider(index, edges, W, x, y, &r, ratio2, cos_max2, &n, &mean, &m2);
+      consider(&target, edges, x, y, &r, ratio2, cos_max2, &n, &mean, &m2);
     }
 #endif
   }

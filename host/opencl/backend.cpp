@@ -63,6 +63,7 @@ class OpenClBackend final : public Backend {
         hysteresis_(p.program, "hysteresis_pass"),
         count_rows_(p.program, "count_row_edges"),
         list_edges_(p.program, "list_edges"),
+        edge_bits_(p.program, "edge_bits"),
         distance_columns_(p.program, "distance_columns"),
         distance_rows_(p.program, "distance_rows"),
         search_(p.program, "search_segments") {}
@@ -174,8 +175,9 @@ class OpenClBackend final : public Backend {
     DeviceMap& map = on_device(target);
     write("write requests", requests_.at_least(c, n * sizeof(SearchRequest)), n * sizeof(SearchRequest),
           requests.data());
-    run_walks(search_, static_cast<int>(n), map.index(), map.edges(), map.raster_order ? 1 : 0, W, H, requests_(),
-              static_cast<int>(n), check.ratio2(), check.cos_max2(), results_.at_least(c, n * sizeof(SearchResult)));
+    run_walks(search_, static_cast<int>(n), map.index(), map.bits(), map.before(), map.edges(),
+              map.raster_order ? 1 : 0, W, H, requests_(), static_cast<int>(n), check.ratio2(), check.cos_max2(),
+              results_.at_least(c, n * sizeof(SearchResult)));
     read("read results", results_(), n * sizeof(SearchResult), out.data(), CL_TRUE);
     settle();
   }
@@ -241,6 +243,7 @@ class OpenClBackend final : public Backend {
     EdgePixel first{}, last{};
     bool raster_order = true;  // the edge list is (the searches' row runs rely on it)
     Buffer mask, index, edges;
+    Buffer bits, before;  // the search's view of the map (kernels/edges.cl's edge_bits)
   };
 
   // The maps edges() made stay on the device, the one made longest ago
@@ -283,6 +286,16 @@ class OpenClBackend final : public Backend {
       return !(a.y < b.y || (a.y == b.y && a.x < b.x));
     };
     uploaded_.raster_order = std::adjacent_find(m.edges.begin(), m.edges.end(), not_after) == m.edges.end();
+    // The bits and counts edge_bits would make (a list out of raster order: the index map instead).
+    const std::size_t words = (static_cast<std::size_t>(mask.cols) + 31) / 32, cells = words * mask.rows;
+    upload_bits_.assign(cells, 0u);
+    upload_before_.resize(cells);
+    if (uploaded_.raster_order)
+      for (const EdgePixel& e : m.edges) upload_bits_[e.y * words + e.x / 32] |= 1u << (e.x % 32);
+    int before = 0;
+    for (std::size_t w = 0; w < cells; ++w) upload_before_[w] = before, before += __builtin_popcount(upload_bits_[w]);
+    write("write edge bits", uploaded_.bits.at_least(c, cells * 4), cells * 4, upload_bits_.data());
+    write("write edge bits", uploaded_.before.at_least(c, cells * 4), cells * 4, upload_before_.data(), CL_TRUE);
     return uploaded_;
   }
 
@@ -348,6 +361,9 @@ class OpenClBackend final : public Backend {
     run_walks(list_edges_, H, map.mask(), b0_(), b1_(), W, H, row_edges_(), row_strong_(),
               static_cast<float>(EdgePlan::kGradientScale), map.index.at_least(c, pixels * 4),
               edge_scratch_.at_least(c, pixels * sizeof(EdgePixel)), totals_.at_least(c, 8));
+    const std::size_t cells = static_cast<std::size_t>((W + 31) / 32) * static_cast<std::size_t>(H);
+    run_walks(edge_bits_, H, map.mask(), W, H, row_edges_(), map.bits.at_least(c, cells * 4),
+              map.before.at_least(c, cells * 4));
   }
 
   const opencl::Program& p_;
@@ -355,7 +371,7 @@ class OpenClBackend final : public Backend {
   bool profile_;
   std::vector<std::pair<std::string, cl::Event>> pending_;
   std::vector<DeviceTime> times_;
-  Kernel blur_rows_, blur_columns_, classify_, hysteresis_, count_rows_, list_edges_, distance_columns_,
+  Kernel blur_rows_, blur_columns_, classify_, hysteresis_, count_rows_, list_edges_, edge_bits_, distance_columns_,
       distance_rows_, search_;
   Buffer grey_, rows_[2], b0_, b1_, level_, mask_scratch_, dirty_[2], changed_, row_edges_, row_strong_, totals_,
       edge_scratch_, col_sq_, col_row_, col_edge_, squared_, nearest_, requests_, results_;
@@ -363,6 +379,8 @@ class OpenClBackend final : public Backend {
   // as the temporal search looks (11 in mono, 10 frames back), the right view.
   std::array<DeviceMap, 12> resident_;
   DeviceMap uploaded_;
+  std::vector<std::uint32_t> upload_bits_;
+  std::vector<int> upload_before_;
   std::pair<Buffer, std::vector<int>> taps0_, taps1_;
   cv::Mat1b grey_kept_;
   // The view whose edges were started and are not finished.
