@@ -6,8 +6,8 @@
 // A stereo request along a row, into a map whose edge list is in raster
 // order, takes the run of the list between its segment's ends instead.
 
-static inline void consider_edge(__global const EdgePixel* edges, int e, const SearchRequest* r, float ratio2,
-                                 float cos_max2, float* n, float* mean, float* m2) {
+static inline ALWAYS_INLINE void consider_edge(__global const EdgePixel* edges, int e, const SearchRequest* r,
+                                               float ratio2, float cos_max2, float* n, float* mean, float* m2) {
   const EdgePixel c = edges[e];
   if (gradients_match(r->gx, r->gy, c.gx, c.gy, ratio2, cos_max2))
     summary_add(n, mean, m2, position_on_line(r->origin_x, r->origin_y, r->dir_x, r->dir_y, c.sx, c.sy, c.gx, c.gy));
@@ -104,8 +104,15 @@ __kernel void search_segments(__global const int* index, __global const uint* bi
       vstoreV(x, 0, xs);
       vstoreV(y, 0, ys);
       vstoreV(visit, 0, vs);
-      for (int j = 0; j < PIXELS_PER_ITEM; ++j)
-        if (vs[j]) consider(&target, edges, xs[j], ys[j], &r, ratio2, cos_max2, &n, &mean, &m2);
+      // The group's edges first, then their checks: the checks' code stays
+      // out of the per-lane loop.
+      int found[PIXELS_PER_ITEM], n_found = 0;
+      for (int j = 0; j < PIXELS_PER_ITEM; ++j) {
+        const int e = vs[j] ? edge_at(&target, xs[j], ys[j]) : -1;
+        found[n_found] = e;
+        n_found += e >= 0;
+      }
+      for (int j = 0; j < n_found; ++j) consider_edge(edges, found[j], &r, ratio2, cos_max2, &n, &mean, &m2);
     }
 #else
     int last_x = -1, last_y = -1;

@@ -23,6 +23,15 @@ typedef struct {
   float variance;
 } SearchResult;
 
+// A candidate's check is inlined into the search's walks: PoCL called it,
+// a call (and an AVX state change) a candidate. Not OpenCL C but Clang's
+// (PoCL's and most vendors' compilers); elsewhere the compiler decides.
+#ifdef __clang__
+#define ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define ALWAYS_INLINE
+#endif
+
 static inline int clamp_index(int v, int n) { return v < 0 ? 0 : (v >= n ? n - 1 : v); }
 
 // PIXELS_PER_ITEM (a build option: the device's native int vector width, 1 on
