@@ -46,17 +46,24 @@ int steep_count(const EdgeThreshold& t, double scene) {
   return static_cast<int>(std::lround(scene * 10000 * std::pow(10.0 / t.params().high_threshold, 4)));
 }
 
-}  // namespace
-
-TEST(EdgeThreshold, SettlesWhereTheCountFallsSteeply) {
-  // A fixed step of (count / target)^0.5 overshoots here by as much as it
-  // corrects: the count would swing between two values for ever.
+// The default controller aiming at that scene's 10,000 edges from a threshold
+// 30 % high, after 20 frames of it.
+EdgeThreshold twenty_frames_of_the_steep_scene() {
   ThresholdControl c;
   c.target_edges = 10000;
   EdgeParams start;
   start.high_threshold = 13;
   EdgeThreshold t(start, c);
   for (int frame = 0; frame < 20; ++frame) t.update(steep_count(t, 1.0));
+  return t;
+}
+
+}  // namespace
+
+TEST(EdgeThreshold, SettlesWhereTheCountFallsSteeply) {
+  // A fixed step of (count / target)^0.5 overshoots here by as much as it
+  // corrects: the count would swing between two values for ever.
+  EdgeThreshold t = twenty_frames_of_the_steep_scene();
   for (int frame = 0; frame < 5; ++frame) {
     EXPECT_NEAR(steep_count(t, 1.0), 10000, 200) << "frame " << frame;
     t.update(steep_count(t, 1.0));
@@ -66,12 +73,7 @@ TEST(EdgeThreshold, SettlesWhereTheCountFallsSteeply) {
 TEST(EdgeThreshold, FollowsAChangingSceneAfterSettling) {
   // Settled (its step small), then the scene doubles its edges at every
   // threshold: the step grows back, and the count returns within 10 % in a few frames.
-  ThresholdControl c;
-  c.target_edges = 10000;
-  EdgeParams start;
-  start.high_threshold = 13;
-  EdgeThreshold t(start, c);
-  for (int frame = 0; frame < 20; ++frame) t.update(steep_count(t, 1.0));
+  EdgeThreshold t = twenty_frames_of_the_steep_scene();
   int frames = 0;
   for (; frames < 10 && std::abs(steep_count(t, 2.0) - 10000) > 1000; ++frames) t.update(steep_count(t, 2.0));
   EXPECT_LE(frames, 5);
