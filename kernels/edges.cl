@@ -279,17 +279,23 @@ __kernel void count_row_edges(__global const uchar* mask, __global const uchar* 
   row_strong[y] = strong;
 }
 
+// Edges in the rows above row y (a sum of a few hundred counts): where its
+// edges start in the raster-order list.
+static inline int edges_before_row(__global const int* row_edges, int y) {
+  int n = 0;
+  for (int j = 0; j < y; ++j) n += row_edges[j];
+  return n;
+}
+
 // The edge list and the index map, one work-item a row: the subpixel crossing
 // (host/stage_formulas.h) and the finer blur's gradient in grey levels / px.
-// A row's edges start after those of the rows above (a sum of a few hundred
-// counts); the last row writes totals: [0] edges, [1] strong ones.
+// The last row writes totals: [0] edges, [1] strong ones.
 __kernel void list_edges(__global const uchar* mask, __global const ushort* b0, __global const ushort* b1, int W,
                          int H, __global const int* row_edges, __global const int* row_strong, float gradient_scale,
                          __global int* index, __global EdgePixel* edges, __global int* totals) {
   const int y = get_global_id(0);
   if (y >= H) return;
-  int n = 0;
-  for (int j = 0; j < y; ++j) n += row_edges[j];
+  int n = edges_before_row(row_edges, y);
   if (y == H - 1) {
     int strong = 0;
     for (int j = 0; j < H; ++j) strong += row_strong[j];
@@ -343,8 +349,7 @@ __kernel void edge_bits(__global const uchar* mask, int W, int H, __global const
                         __global int* before) {
   const int y = get_global_id(0);
   if (y >= H) return;
-  int n = 0;
-  for (int j = 0; j < y; ++j) n += row_edges[j];
+  int n = edges_before_row(row_edges, y);
   const int words = (W + 31) / 32;
   for (int w = 0; w < words; ++w) {
     const int x0 = w * 32;

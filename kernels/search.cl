@@ -15,7 +15,7 @@ static inline ALWAYS_INLINE void consider_edge(__global const EdgePixel* edges, 
 
 // Where the walk finds the target map's edges. With its list in raster
 // order (every map the edges kernels made) a 32nd of the index map's bytes
-// does: one bit a pixel (list_edges' edge_bits), an edge's index its rank
+// does: one bit a pixel (edges.cl's edge_bits), an edge's index its rank
 // among them, and the bits along an epipolar line stay in cache where the
 // index map's rows would not.
 typedef struct {
@@ -76,8 +76,9 @@ static inline int along_row(const Target* t, __global const EdgePixel* edges, in
 }
 
 __kernel void search_segments(__global const int* index, __global const uint* bits, __global const int* before,
-                              __global const EdgePixel* edges, int raster_order, int W, int H, __global const SearchRequest* requests, int n_requests, float ratio2,
-                              float cos_max2, __global SearchResult* results) {
+                              __global const EdgePixel* edges, int raster_order, int W, int H,
+                              __global const SearchRequest* requests, int n_requests, float ratio2, float cos_max2,
+                              __global SearchResult* results) {
   const int i = get_global_id(0);
   if (i >= n_requests) return;
   const SearchRequest r = requests[i];

@@ -46,6 +46,8 @@ TEST(Config, MistakesStopWithFileAndLine) {
   EXPECT_NE(error_of("mode: sideways\n").find("bad.yaml:1"), std::string::npos);
   EXPECT_NE(error_of("mode: mono\nbackend: cuda\n").find("bad.yaml:2: backend: simd, ref or opencl"), std::string::npos);
   EXPECT_NE(error_of("volume:\n  z_min: 2\n").find("z_min < z_max"), std::string::npos);
+  EXPECT_NE(error_of("threshold:\n  min_gain: 0\n").find("threshold needs 0 < min_gain <= gain"), std::string::npos);
+  EXPECT_NE(error_of("threshold:\n  gain: 0.05\n").find("min_gain <= gain"), std::string::npos);
   EXPECT_NE(error_of("labels: [1, 2\n").find("bad.yaml:"), std::string::npos);
 }
 
