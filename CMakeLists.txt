@@ -48,6 +48,7 @@ add_library(thinobs STATIC
   host/stages.cpp
   host/edge_threshold.cpp
   host/motion_prior.cpp
+  host/gyro_bias.cpp
   host/inverse_depth.cpp
   host/tracker.cpp
   host/labelling.cpp

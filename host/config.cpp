@@ -38,7 +38,10 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"tracker", "search_radius_px", &c.tracker.search_radius_px, "a warped edge matches the nearest new edge within this"},
       {"tracker", "huber_px", &c.tracker.huber_px, "robust weight: quadratic within, linear beyond"},
       {"tracker", "max_angle_deg", &c.tracker.max_angle_deg, "gradient directions of a tracking match agree within this"},
-      {"tracker", "prior_rotation_sigma", &c.tracker.prior_rotation_sigma, "rad: noise of a measured rotation, odometry or gyro (lambda_w = 1/sigma^2)"},
+      {"tracker", "prior_rotation_sigma", &c.tracker.prior_rotation_sigma, "rad: noise of odometry's rotation, no gyro (lambda_w = 1/sigma^2)"},
+      {"tracker", "gyro_rotation_sigma", &c.tracker.gyro_rotation_sigma, "rad: noise of a gyro's rotation over a frame, its bias taken out"},
+      {"tracker", "gyro_bias_sigma", &c.tracker.gyro_bias_sigma, "rad/s: the gyro's bias before any frame is tracked"},
+      {"tracker", "gyro_bias_gain", &c.tracker.gyro_bias_gain, "share of the way the gyro bias estimate moves each tracked frame (0: none)"},
       {"tracker", "prior_translation_sigma", &c.tracker.prior_translation_sigma, "m: noise of a measured translation, odometry (lambda_v)"},
       {"tracker", "guess_rotation_sigma", &c.tracker.guess_rotation_sigma, "rad: noise of a constant-velocity rotation (no odometry, no gyro)"},
       {"tracker", "guess_translation_sigma", &c.tracker.guess_translation_sigma, "m: noise of a constant-velocity translation (no odometry)"},
@@ -139,6 +142,9 @@ bool load_config(const std::filesystem::path& file, DetectorConfig& config) {
     throw InputError::at(file, 0, "volume needs x_min < x_max, y_min < y_max and z_min < z_max");
   const ThresholdControl& t = config.threshold;
   if (!(0 < t.min_gain && t.min_gain <= t.gain)) throw InputError::at(file, 0, "threshold needs 0 < min_gain <= gain");
+  const TrackerParams& k = config.tracker;
+  if (!(k.gyro_rotation_sigma > 0 && k.gyro_bias_sigma >= 0 && k.gyro_bias_gain >= 0 && k.gyro_bias_gain <= 1))
+    throw InputError::at(file, 0, "tracker needs gyro_rotation_sigma > 0, gyro_bias_sigma >= 0 and 0 <= gyro_bias_gain <= 1");
   return volume;
 }
 

@@ -30,7 +30,8 @@ Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geomet
         ThresholdControl c = config.threshold;
         c.target_edges = static_cast<int>(std::lround(c.target_edges * (double(geometry.width) * geometry.height / (640.0 * 480.0))));
         return c;
-      }()) {
+      }()),
+      gyro_bias_(config.tracker) {
   if (config_.mode == Mode::stereo && !(geometry_.baseline > 0))
     throw std::invalid_argument("stereo mode needs a stereo pair (the geometry has no baseline)");
   if (sonar_ring) sonar_.emplace(*sonar_ring, config_.volume, geometry_.T_B_C.inverse());
@@ -242,6 +243,8 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     MotionPrior prior = frame.prior.value_or(MotionPrior{});
     if (prior.source == MotionPrior::Source::constant_velocity) prior.T_new_current = constant_velocity;
     if (prior.source == MotionPrior::Source::gyro) prior.T_new_current.translation() = constant_velocity.translation();
+    const MotionPrior raw_prior = prior;
+    prior = gyro_bias_.corrected(raw_prior, dt);  // the gyro's bias, as far as tracking has seen it, taken out
     std::vector<TrackedEdge>& tracked = tracked_;
     tracked.clear();
     // Only edges whose depth is known carry the pose: a guessed depth biases the
@@ -266,12 +269,14 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     } else {
       TrackerParams params = config_.tracker;
       if (config_.mode == Mode::mono) params.effective_edges = config_.mono_effective_edges;
+      params.gyro_rotation_sigma = gyro_bias_.rotation_sigma(dt);
       const TrackResult tr = track(tracked, left_edges_, field_, geometry_, prior, params, glue_threads_);
       r.tracking_lost = tr.lost;
       // Lost: stereo starts the map afresh rather than carry depths with a wrong
       // pose; mono, which could not, carries them with the prior.
       T = tr.lost ? prior.T_new_current : tr.T_new_current;
       propagate_depths = !tr.lost || config_.mode == Mode::mono;
+      gyro_bias_.update(raw_prior, dt, tr);
     }
     last_motion_ = T;
     last_dt_ = dt;

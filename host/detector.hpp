@@ -16,6 +16,7 @@
 
 #include "host/backend.hpp"
 #include "host/edge_threshold.hpp"
+#include "host/gyro_bias.hpp"
 #include "host/labelling.hpp"
 #include "host/motion_prior.hpp"
 #include "host/sonar_alarm.hpp"
@@ -137,6 +138,7 @@ class Detector {
   Timestamp previous_t_ = 0;
   std::vector<DetectedEdge> previous_;
   Eigen::Isometry3d last_motion_ = Eigen::Isometry3d::Identity();
+  GyroBias gyro_bias_;
   double last_dt_ = 0;
   // The last frames' edges (newest last) for the temporal search, each with
   // its pose in a frame fixed at the start (p_frame = T_frame_start p_start).

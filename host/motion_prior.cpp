@@ -65,6 +65,7 @@ MotionPrior MotionPriorSource::between(Timestamp current, Timestamp next) const 
     // A wheeled robot's odometry is planar (or its pitch and roll smoothed by a
     // filter); the gyro sees every axis at its own rate: it gives the rotation.
     if (R_gyro) T_b0_b1.linear() = *R_gyro;
+    p.gyro = R_gyro.has_value();
     // Camera 1 <- camera 0: C1 <- B1 <- B0 <- C0.
     p.T_new_current = T_C_B_ * T_b0_b1.inverse() * T_B_C_;
     p.source = MotionPrior::Source::odometry;
@@ -74,6 +75,7 @@ MotionPrior MotionPriorSource::between(Timestamp current, Timestamp next) const 
     const Eigen::Matrix3d R_c0_c1 = T_C_B_.linear() * *R_gyro * T_B_C_.linear();
     p.T_new_current.linear() = R_c0_c1.transpose();
     p.source = MotionPrior::Source::gyro;
+    p.gyro = true;
   }
   return p;
 }

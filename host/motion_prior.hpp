@@ -34,6 +34,9 @@ struct MotionPrior {
   };
   Source source = Source::constant_velocity;
   Eigen::Isometry3d T_new_current = Eigen::Isometry3d::Identity();  // p_new = T * p_current
+  // Its rotation is the gyro's: integrated rates, whose bias is a steady
+  // drift frame after frame (the detector estimates it and takes it out).
+  bool gyro = false;
   bool metric() const { return source == Source::odometry; }
 };
 

@@ -26,7 +26,18 @@ struct TrackerParams {
   double max_angle_deg = 45;       // gradient directions of a match agree within this
   // Noise of Eq. 2's priors per frame: what odometry or a gyro measured, and
   // what constant velocity only guesses (lambda = 1 / sigma^2).
-  double prior_rotation_sigma = 0.002;    // rad: a measured rotation (odometry, gyro)
+  double prior_rotation_sigma = 0.002;    // rad: a rotation from odometry (its yaw; pitch and roll unseen)
+  // rad: a gyro's rotation over one frame, its bias taken out (gyro_bias_gain):
+  // what remains is its noise, a MEMS gyro's (EuRoC's ADIS16448: 1.7e-4
+  // rad/s/sqrt(Hz), 4e-5 rad over 50 ms), and the bias estimate's error.
+  double gyro_rotation_sigma = 0.00025;
+  // Each tracked frame moves the gyro bias estimate this share of the way to
+  // what the frame's tracked rotation says (0: no estimate). A gyro's bias
+  // (0.003 rad/s, 1.5e-4 rad a frame at 20 Hz) is the prior's largest error.
+  double gyro_bias_gain = 0.1;
+  // rad/s: the gyro's bias before any frame is tracked (an uncalibrated MEMS
+  // gyro's turn-on bias is a few degrees a second; EuRoC's V1_01 had 0.08 rad/s).
+  double gyro_bias_sigma = 0.005;
   double prior_translation_sigma = 0.002; // m: a measured translation (odometry)
   double guess_rotation_sigma = 0.02;     // rad: a constant-velocity rotation
   double guess_translation_sigma = 0.02;  // m: a constant-velocity translation

@@ -15,6 +15,7 @@ add_executable(thinobs_tests
   test_ref_distance.cpp
   test_ref_search.cpp
   test_motion_prior.cpp
+  test_gyro_bias.cpp
   test_inverse_depth.cpp
   test_edge_threshold.cpp
   test_tracker.cpp

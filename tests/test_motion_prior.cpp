@@ -41,6 +41,7 @@ TEST(MotionPrior, OdometryGivesTheMetricCameraMotion) {
     const MotionPrior p = src.between(s.timestamp(i), s.timestamp(i + 1));
     ASSERT_EQ(p.source, MotionPrior::Source::odometry);
     EXPECT_TRUE(p.metric());
+    EXPECT_TRUE(p.gyro);
     const Eigen::Isometry3d gt = truth(s, s.timestamp(i), s.timestamp(i + 1));
     // Forward along the camera's z: the scene comes closer.
     EXPECT_LT(p.T_new_current.translation().z(), 0);
@@ -57,6 +58,7 @@ TEST(MotionPrior, OdometryAloneIsBlindToTheVibration) {
   for (std::size_t i = 0; i + 1 < s.frame_count(); ++i) {
     const MotionPrior p = src.between(s.timestamp(i), s.timestamp(i + 1));
     ASSERT_EQ(p.source, MotionPrior::Source::odometry);
+    EXPECT_FALSE(p.gyro);
     const Eigen::Isometry3d gt = truth(s, s.timestamp(i), s.timestamp(i + 1));
     worst = std::max(worst, angle_deg(p.T_new_current.linear().transpose() * gt.linear()));
   }
@@ -73,6 +75,7 @@ TEST(MotionPrior, GyroGivesTheRotationWithoutOdometry) {
     const MotionPrior p = src.between(s.timestamp(i), s.timestamp(i + 1));
     ASSERT_EQ(p.source, MotionPrior::Source::gyro);
     EXPECT_FALSE(p.metric());
+    EXPECT_TRUE(p.gyro);
     const Eigen::Isometry3d gt = truth(s, s.timestamp(i), s.timestamp(i + 1));
     EXPECT_LT(angle_deg(p.T_new_current.linear().transpose() * gt.linear()), 0.05);
   }

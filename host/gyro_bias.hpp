@@ -1,0 +1,44 @@
+#pragma once
+// The gyro's bias, learnt from tracking. A gyro's integrated rotation is the
+// tracker's best prior (its noise over a frame is tens of microradians), but
+// its bias adds the same rotation every frame: 0.003 rad/s is 1.5e-4 rad a
+// frame at 20 Hz, several times the noise. Such a steady error fakes parallax:
+// the depth of a horizontal cable comes from its vertical motion between
+// frames, and a pitch error of 1e-4 rad a frame moved a cable's depth by 10 %
+// (docs/DETECTOR.md). Each tracked frame tells how far the rotation was off
+// the gyro's; the average of that, per second, is the bias, and it is taken
+// out of the next priors.
+//
+// How far off the corrected prior still is, as the frames show it, is its
+// weight in the tracker: a bias larger than expected (an uncalibrated gyro)
+// loosens the prior at the first frame that shows it, rather than holding the
+// pose on a wrong rotation.
+#include <Eigen/Core>
+
+#include "host/motion_prior.hpp"
+#include "host/tracker.hpp"
+
+namespace thinobs {
+
+class GyroBias {
+ public:
+  // Uses p.gyro_rotation_sigma, gyro_bias_sigma and gyro_bias_gain.
+  explicit GyroBias(const TrackerParams& p) : params_(p) {}
+  // The prior, its rotation corrected by the bias learnt so far (a prior
+  // whose rotation is not the gyro's: unchanged). dt: the frame's time [s].
+  MotionPrior corrected(const MotionPrior& raw, double dt) const;
+  // The rotation sigma [rad] the corrected prior has over a frame of dt.
+  double rotation_sigma(double dt) const;
+  // A frame tracked from `corrected(raw, dt)` with `rotation_sigma(dt)`.
+  void update(const MotionPrior& raw, double dt, const TrackResult& tracked);
+  // The gyro prior's rotation error per second (new camera frame) as learnt:
+  // the true rotation is about exp(rate_error * dt) times the gyro's.
+  const Eigen::Vector3d& rate_error() const { return rate_error_; }
+
+ private:
+  TrackerParams params_;
+  Eigen::Vector3d rate_error_ = Eigen::Vector3d::Zero();
+  double error_var_ = -1;  // the corrected prior's error per axis and frame [rad^2]; -1: no frame yet
+};
+
+}  // namespace thinobs

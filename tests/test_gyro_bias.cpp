@@ -1,0 +1,106 @@
+// The gyro bias estimate, with a stand-in for the tracker: the edges alone
+// would find the true rotation within edge_sigma, and the tracked rotation is
+// their information-weighted blend with the prior, as Levenberg-Marquardt's is.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "host/gyro_bias.hpp"
+
+using namespace thinobs;
+
+namespace {
+
+constexpr double kDt = 0.05;  // 20 Hz
+
+Eigen::Matrix3d rotation_of(const Eigen::Vector3d& w) {
+  return w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+}
+double angle(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle(); }
+
+// The frame k's true rotation: a slow turn about every axis.
+Eigen::Matrix3d true_rotation(int k) { return rotation_of(Eigen::Vector3d(0.004, 0.01 * std::sin(0.2 * k), 0.002)); }
+
+// The gyro's rotation: the true one plus its bias over the frame.
+MotionPrior gyro_prior(const Eigen::Matrix3d& truth, const Eigen::Vector3d& bias) {
+  MotionPrior p;
+  p.source = MotionPrior::Source::odometry;
+  p.gyro = true;
+  p.T_new_current.linear() = rotation_of(bias * kDt) * truth;
+  return p;
+}
+
+TrackResult tracked_from(const MotionPrior& used, double prior_sigma, const Eigen::Matrix3d& truth, double edge_sigma) {
+  const double prior_info = 1 / (prior_sigma * prior_sigma), edge_info = 1 / (edge_sigma * edge_sigma);
+  const Eigen::AngleAxisd off(truth * used.T_new_current.linear().transpose());
+  TrackResult r;
+  r.T_new_current.linear() =
+      rotation_of(off.angle() * off.axis() * edge_info / (edge_info + prior_info)) * used.T_new_current.linear();
+  r.covariance = Eigen::Matrix<double, 6, 6>::Identity() / (edge_info + prior_info);
+  return r;
+}
+
+// Runs `frames` frames; the error of the last tracked rotation [rad].
+double run(GyroBias& g, const Eigen::Vector3d& bias, int frames, double edge_sigma) {
+  double error = 0;
+  for (int k = 0; k < frames; ++k) {
+    const MotionPrior raw = gyro_prior(true_rotation(k), bias);
+    const TrackResult t = tracked_from(g.corrected(raw, kDt), g.rotation_sigma(kDt), true_rotation(k), edge_sigma);
+    error = angle(t.T_new_current.linear() * true_rotation(k).transpose());
+    g.update(raw, kDt, t);
+  }
+  return error;
+}
+
+}  // namespace
+
+TEST(GyroBias, LearnsAConstantBiasAndTakesItOut) {
+  const Eigen::Vector3d bias(0.002, -0.003, 0.001);  // rad/s, in the camera frame
+  GyroBias g{TrackerParams{}};
+  run(g, bias, 60, 3e-4);
+  EXPECT_LT((g.rate_error() + bias).norm(), 0.15 * bias.norm()) << g.rate_error().transpose();
+  const MotionPrior raw = gyro_prior(true_rotation(60), bias);
+  EXPECT_LT(angle(g.corrected(raw, kDt).T_new_current.linear() * true_rotation(60).transpose()),
+            0.2 * angle(raw.T_new_current.linear() * true_rotation(60).transpose()));
+}
+
+TEST(GyroBias, ABiasLargerThanExpectedLoosensThePriorAtOnce) {
+  // EuRoC's V1_01: 0.08 rad/s about one axis, 4 mrad a frame, where a
+  // calibrated gyro's few mrad/s are expected.
+  const Eigen::Vector3d bias(0, 0, 0.08);
+  TrackerParams p;
+  GyroBias g{p};
+  EXPECT_NEAR(g.rotation_sigma(kDt), p.gyro_rotation_sigma, 1e-12);
+  run(g, bias, 1, 3e-4);
+  EXPECT_GT(g.rotation_sigma(kDt), 2e-3);
+  // Held at its expected weight, uncorrected, the prior would keep the pose
+  // mrad off; learnt, the bias is gone and the prior tightens again.
+  const TrackResult held =
+      tracked_from(gyro_prior(true_rotation(39), bias), p.gyro_rotation_sigma, true_rotation(39), 3e-4);
+  EXPECT_GT(angle(held.T_new_current.linear() * true_rotation(39).transpose()), 1e-3);
+  GyroBias learning{p};
+  EXPECT_LT(run(learning, bias, 40, 3e-4), 3e-4);
+  EXPECT_LT(learning.rotation_sigma(kDt), 1e-3);
+}
+
+TEST(GyroBias, AgreeingFramesKeepThePriorAtItsNoise) {
+  TrackerParams p;
+  GyroBias g{p};
+  run(g, Eigen::Vector3d::Zero(), 30, 3e-4);
+  EXPECT_NEAR(g.rotation_sigma(kDt), p.gyro_rotation_sigma, 1e-12);
+  EXPECT_LT(g.rate_error().norm(), 1e-9);
+}
+
+TEST(GyroBias, LeavesOtherPriorsAlone) {
+  GyroBias g{TrackerParams{}};
+  run(g, Eigen::Vector3d(0.01, 0, 0), 20, 3e-4);
+  MotionPrior odometry;
+  odometry.source = MotionPrior::Source::odometry;
+  odometry.T_new_current.linear() = true_rotation(3);
+  EXPECT_TRUE(g.corrected(odometry, kDt).T_new_current.isApprox(odometry.T_new_current));
+  const Eigen::Vector3d before = g.rate_error();
+  TrackResult lost;
+  lost.lost = true;
+  g.update(gyro_prior(true_rotation(3), Eigen::Vector3d(1, 1, 1)), kDt, lost);
+  EXPECT_EQ(g.rate_error(), before);
+}
