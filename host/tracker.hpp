@@ -35,8 +35,9 @@ struct TrackerParams {
   // what the frame's tracked rotation says (0: no estimate). A gyro's bias
   // (0.003 rad/s, 1.5e-4 rad a frame at 20 Hz) is the prior's largest error.
   double gyro_bias_gain = 0.1;
-  // rad/s: the gyro's bias before any frame is tracked (an uncalibrated MEMS
-  // gyro's turn-on bias is a few degrees a second; EuRoC's V1_01 had 0.08 rad/s).
+  // rad/s: the bias expected of the gyro before any frame is tracked (one
+  // calibrated at rest: a few mrad/s). A larger one (EuRoC V1_01's raw gyro:
+  // 0.08 rad/s) loosens the prior at the first frame that shows it (GyroBias).
   double gyro_bias_sigma = 0.005;
   double prior_translation_sigma = 0.002; // m: a measured translation (odometry)
   double guess_rotation_sigma = 0.02;     // rad: a constant-velocity rotation
