@@ -2,10 +2,11 @@
 // The gyro's bias, learnt from tracking. A gyro's integrated rotation is the
 // tracker's best prior (its noise over a frame is tens of microradians), but
 // its bias adds the same rotation every frame: 0.003 rad/s is 1.5e-4 rad a
-// frame at 20 Hz, several times the noise. Such a steady error fakes parallax:
-// the depth of a horizontal cable comes from its vertical motion between
-// frames, and a pitch error of 1e-4 rad a frame moved a cable's depth by 10 %
-// (docs/DETECTOR.md). Each tracked frame tells how far the rotation was off
+// frame at 20 Hz, several times the noise. With the gyro's prior loose, the
+// edges set the rotation, and they trade pitch for vertical translation
+// (distant edges cannot tell them apart): a steady 0.3 mm a frame of vertical
+// error, which fakes a tenth of a cable's vertical parallax 1 m ahead, the
+// parallax its depth comes from (docs/DETECTOR.md). Each tracked frame tells how far the rotation was off
 // the gyro's; the average of that, per second, is the bias, and it is taken
 // out of the next priors.
 //
