@@ -6,23 +6,9 @@
 
 namespace thinobs {
 
-namespace {
-
-Eigen::Matrix3d rotation_of(const Eigen::Vector3d& w) {
-  const double angle = w.norm();
-  return angle > 0 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
-}
-
-Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd a(R);
-  return a.angle() * a.axis();
-}
-
-}  // namespace
-
 MotionPrior GyroBias::corrected(const MotionPrior& raw, double dt) const {
   MotionPrior p = raw;
-  if (raw.gyro) p.T_new_current.linear() = rotation_of(rate_error_ * dt) * raw.T_new_current.linear();
+  if (raw.gyro) p.T_new_current.linear() = exp_rotation(rate_error_ * dt) * raw.T_new_current.linear();
   return p;
 }
 
@@ -37,13 +23,13 @@ void GyroBias::update(const MotionPrior& raw, double dt, const TrackResult& trac
   const double prior_var = std::pow(rotation_sigma(dt), 2);
   const Eigen::Matrix3d& R = tracked.T_new_current.linear();
   const double gain = params_.gyro_bias_gain;
-  rate_error_ += gain * (rotation_vector(R * raw.T_new_current.linear().transpose()) / dt - rate_error_);
+  rate_error_ += gain * (log_rotation(R * raw.T_new_current.linear().transpose()) / dt - rate_error_);
   // The corrected prior's error: how far the edges alone would have moved the
   // rotation off it. A tight prior holds the tracked pose near itself however
   // wrong it is, so the tracked move is divided by the share the edges had in
   // it (1 - posterior variance / prior variance).
   const double edge_share = std::clamp(1 - tracked.covariance.topLeftCorner<3, 3>().trace() / 3 / prior_var, 0.1, 1.0);
-  const double seen = rotation_vector(R * used.transpose()).squaredNorm() / 3 / (edge_share * edge_share);
+  const double seen = log_rotation(R * used.transpose()).squaredNorm() / 3 / (edge_share * edge_share);
   // Averaged over frames; at once when a frame is 3 sigma off (a bias larger than expected, not yet learnt).
   const double before = error_var_ >= 0 ? error_var_ : prior_var;
   error_var_ = seen > 9 * std::max(before, prior_var) ? seen : before + gain * (seen - before);

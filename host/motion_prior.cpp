@@ -38,7 +38,7 @@ std::optional<Eigen::Matrix3d> integrate_gyro(const std::vector<ImuSample>& imu,
   for (std::size_t k = 0; k + 1 < ts.size(); ++k) {
     const double dt = (ts[k + 1] - ts[k]) * 1e-9;
     const Eigen::Vector3d w = 0.5 * (rate_at(ts[k]) + rate_at(ts[k + 1])) * dt;
-    if (w.norm() > 0) R = R * Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+    R = R * exp_rotation(w);
   }
   return R_body_imu * R * R_body_imu.transpose();  // body0 <- body1
 }

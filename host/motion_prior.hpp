@@ -23,6 +23,16 @@ std::optional<Eigen::Isometry3d> interpolate_pose(const std::vector<PoseSample>&
 std::optional<Eigen::Matrix3d> integrate_gyro(const std::vector<ImuSample>& imu, const Eigen::Matrix3d& R_body_imu,
                                               Timestamp t0, Timestamp t1);
 
+// A rotation as its rotation vector (axis times angle) and back.
+inline Eigen::Vector3d log_rotation(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+inline Eigen::Matrix3d exp_rotation(const Eigen::Vector3d& w) {
+  const double a = w.norm();
+  return a > 0 ? Eigen::AngleAxisd(a, w / a).toRotationMatrix() : Eigen::Matrix3d::Identity();
+}
+
 // The motion T scaled to a step s times as long (constant velocity): rotation angle and translation times s.
 Eigen::Isometry3d scale_motion(const Eigen::Isometry3d& T, double s);
 

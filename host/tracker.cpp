@@ -17,16 +17,6 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   return m;
 }
 
-Eigen::Vector3d log_rotation(const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
-
-Eigen::Matrix3d exp_rotation(const Eigen::Vector3d& w) {
-  const double a = w.norm();
-  return a > 0 ? Eigen::AngleAxisd(a, w / a).toRotationMatrix() : Eigen::Matrix3d::Identity();
-}
-
 struct Normal {
   Mat6 H = Mat6::Zero();
   Vec6 b = Vec6::Zero();

@@ -13,20 +13,17 @@ namespace {
 
 constexpr double kDt = 0.05;  // 20 Hz
 
-Eigen::Matrix3d rotation_of(const Eigen::Vector3d& w) {
-  return w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
-}
 double angle(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle(); }
 
 // The frame k's true rotation: a slow turn about every axis.
-Eigen::Matrix3d true_rotation(int k) { return rotation_of(Eigen::Vector3d(0.004, 0.01 * std::sin(0.2 * k), 0.002)); }
+Eigen::Matrix3d true_rotation(int k) { return exp_rotation(Eigen::Vector3d(0.004, 0.01 * std::sin(0.2 * k), 0.002)); }
 
 // The gyro's rotation: the true one plus its bias over the frame.
 MotionPrior gyro_prior(const Eigen::Matrix3d& truth, const Eigen::Vector3d& bias) {
   MotionPrior p;
   p.source = MotionPrior::Source::odometry;
   p.gyro = true;
-  p.T_new_current.linear() = rotation_of(bias * kDt) * truth;
+  p.T_new_current.linear() = exp_rotation(bias * kDt) * truth;
   return p;
 }
 
@@ -35,7 +32,7 @@ TrackResult tracked_from(const MotionPrior& used, double prior_sigma, const Eige
   const Eigen::AngleAxisd off(truth * used.T_new_current.linear().transpose());
   TrackResult r;
   r.T_new_current.linear() =
-      rotation_of(off.angle() * off.axis() * edge_info / (edge_info + prior_info)) * used.T_new_current.linear();
+      exp_rotation(off.angle() * off.axis() * edge_info / (edge_info + prior_info)) * used.T_new_current.linear();
   r.covariance = Eigen::Matrix<double, 6, 6>::Identity() / (edge_info + prior_info);
   return r;
 }
