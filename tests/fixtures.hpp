@@ -7,6 +7,8 @@
 #include <unistd.h>
 #include <string>
 
+#include "host/io/sequence.hpp"
+#include "host/motion_prior.hpp"
 #include "tools/synth/sequence_writer.hpp"
 
 namespace thinobs::test {
@@ -66,6 +68,15 @@ inline std::filesystem::path copy_of(const std::filesystem::path& src, const std
 inline void write_file(const std::filesystem::path& p, const std::string& text) {
   std::filesystem::create_directories(p.parent_path());
   std::ofstream(p) << text;
+}
+
+// Ground-truth camera motion of a sequence between two frame times (p_new = T p_current).
+inline Eigen::Isometry3d truth(const Sequence& s, Timestamp a, Timestamp b) {
+  std::vector<PoseSample> gt;
+  for (const auto& g : s.ground_truth()) gt.push_back({g.t, g.T_world_body});
+  const Eigen::Isometry3d T_w_b0 = *interpolate_pose(gt, a), T_w_b1 = *interpolate_pose(gt, b);
+  const Eigen::Isometry3d& T_B_C = s.geometry().T_B_C;
+  return T_B_C.inverse() * T_w_b1.inverse() * T_w_b0 * T_B_C;
 }
 
 }  // namespace thinobs::test

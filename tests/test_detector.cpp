@@ -80,6 +80,51 @@ TEST(Detector, MonoWithOdometryAlarmsBeforeThePole) {
   EXPECT_LT(j["depth"]["background"]["median"].get<double>(), 1.5);
 }
 
+TEST(Detector, LearnsTheGyroBiasAndTracksTheTrueRotation) {
+  // The pole sequence's gyro with 0.02 rad/s more bias about every axis (1.7
+  // mrad a frame, seven times the prior's sigma once a bias is learnt): after
+  // a second of frames the tracked rotation is nearer the true one than the
+  // gyro's, and nearer with the bias learnt than without.
+  const Sequence seq = Sequence::open(pole_sequence());
+  const RectifiedGeometry& g = seq.geometry();
+  const MotionPriorSource priors(g.T_B_C, seq.odometry(), seq.imu(), seq.imu_sensor()->T_BS);
+  const Eigen::Vector3d extra_bias = Eigen::Vector3d::Constant(0.02);
+  const auto mean_error_late = [&](const DetectorConfig& config, double& gyro_error) {
+    Detector det(config, g);
+    double tracked = 0, gyro = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < seq.frame_count(); ++i) {
+      const auto frame = seq.load(i);
+      StereoInput in;
+      in.t = frame->t, in.left = frame->left, in.right = frame->right;
+      if (i > 0) {
+        in.prior = priors.between(seq.timestamp(i - 1), frame->t);
+        in.prior->T_new_current.linear() = exp_rotation(extra_bias * 0.05) * in.prior->T_new_current.linear();
+      }
+      const FrameResult r = det.process(in);
+      if (i < 20) continue;
+      const Eigen::Matrix3d R_true = test::truth(seq, seq.timestamp(i - 1), frame->t).linear();
+      tracked += log_rotation(r.T_new_previous.linear() * R_true.transpose()).norm();
+      gyro += log_rotation(in.prior->T_new_current.linear() * R_true.transpose()).norm();
+      ++n;
+    }
+    gyro_error = gyro / n;
+    return tracked / n;
+  };
+  // Without the extra bias the tracked rotation is 0.15 mrad off a frame,
+  // the gyro's 0.18; with it, the gyro's 1.6, the tracked 0.6 with the bias
+  // learnt and 0.9 without (the prior, loosened by the frames, lets the
+  // edges pull it part of the way).
+  double gyro_error = 0, unused = 0;
+  const double learnt = mean_error_late(DetectorConfig{}, gyro_error);
+  DetectorConfig no_estimate;
+  no_estimate.tracker.gyro_bias_gain = 0;
+  const double unlearnt = mean_error_late(no_estimate, unused);
+  EXPECT_GT(gyro_error, 1.5e-3);
+  EXPECT_LT(learnt, 0.5 * gyro_error);
+  EXPECT_LT(learnt, 0.8 * unlearnt);
+}
+
 TEST(Detector, MonoRefusesASequenceWithoutOdometry) {
   // The EuRoC excerpt has an IMU but no odom0: no metric scale for one camera.
   const Sequence seq = Sequence::open(test::data_dir() / "euroc-v1-01-excerpt");

@@ -10,14 +10,7 @@ namespace {
 
 double angle_deg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180 / M_PI; }
 
-// Ground-truth camera motion between two frame times (p_new = T p_current).
-Eigen::Isometry3d truth(const Sequence& s, Timestamp a, Timestamp b) {
-  std::vector<PoseSample> gt;
-  for (const auto& g : s.ground_truth()) gt.push_back({g.t, g.T_world_body});
-  const Eigen::Isometry3d T_w_b0 = *interpolate_pose(gt, a), T_w_b1 = *interpolate_pose(gt, b);
-  const Eigen::Isometry3d& T_B_C = s.geometry().T_B_C;
-  return T_B_C.inverse() * T_w_b1.inverse() * T_w_b0 * T_B_C;
-}
+using test::truth;
 
 }  // namespace
 
