@@ -12,9 +12,15 @@ MotionPrior GyroBias::corrected(const MotionPrior& raw, double dt) const {
   return p;
 }
 
+double GyroBias::error_var_at(double dt) const {
+  if (error_var_ < 0) return std::pow(params_.gyro_bias_sigma * dt, 2);
+  // A bias's error grows with the time: a frame after a skipped one has twice the rotation error.
+  const double scale = dt / error_dt_;
+  return error_var_ * scale * scale;
+}
+
 double GyroBias::rotation_sigma(double dt) const {
-  const double var = error_var_ >= 0 ? error_var_ : std::pow(params_.gyro_bias_sigma * dt, 2);
-  return std::max(params_.gyro_rotation_sigma, std::sqrt(var));
+  return std::max(params_.gyro_rotation_sigma, std::sqrt(error_var_at(dt)));
 }
 
 void GyroBias::update(const MotionPrior& raw, double dt, const TrackResult& tracked) {
@@ -31,8 +37,9 @@ void GyroBias::update(const MotionPrior& raw, double dt, const TrackResult& trac
   const double edge_share = std::clamp(1 - tracked.covariance.topLeftCorner<3, 3>().trace() / 3 / prior_var, 0.1, 1.0);
   const double seen = log_rotation(R * used.transpose()).squaredNorm() / 3 / (edge_share * edge_share);
   // Averaged over frames; at once when a frame is 3 sigma off (a bias larger than expected, not yet learnt).
-  const double before = error_var_ >= 0 ? error_var_ : prior_var;
+  const double before = error_var_ >= 0 ? error_var_at(dt) : prior_var;
   error_var_ = seen > 9 * std::max(before, prior_var) ? seen : before + gain * (seen - before);
+  error_dt_ = dt;
 }
 
 }  // namespace thinobs

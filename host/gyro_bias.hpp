@@ -39,7 +39,9 @@ class GyroBias {
  private:
   TrackerParams params_;
   Eigen::Vector3d rate_error_ = Eigen::Vector3d::Zero();
-  double error_var_ = -1;  // the corrected prior's error per axis and frame [rad^2]; -1: no frame yet
+  double error_var_ = -1;  // the corrected prior's error per axis over a frame of error_dt_ [rad^2]; -1: no frame yet
+  double error_dt_ = 0;
+  double error_var_at(double dt) const;  // error_var_ over a frame of dt
 };
 
 }  // namespace thinobs

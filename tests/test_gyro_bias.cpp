@@ -80,6 +80,15 @@ TEST(GyroBias, ABiasLargerThanExpectedLoosensThePriorAtOnce) {
   EXPECT_LT(learning.rotation_sigma(kDt), 1e-3);
 }
 
+TEST(GyroBias, AFrameAfterASkippedOneHasTwiceTheError) {
+  // A bias turns more in more time: a broken frame skipped, the next prior
+  // spans two frames' time and errs twice as much.
+  GyroBias g{TrackerParams{}};
+  run(g, Eigen::Vector3d(0, 0, 0.08), 1, 3e-4);
+  ASSERT_GT(g.rotation_sigma(kDt), TrackerParams{}.gyro_rotation_sigma);
+  EXPECT_NEAR(g.rotation_sigma(2 * kDt), 2 * g.rotation_sigma(kDt), 1e-12);
+}
+
 TEST(GyroBias, AgreeingFramesKeepThePriorAtItsNoise) {
   TrackerParams p;
   GyroBias g{p};
