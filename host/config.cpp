@@ -39,7 +39,7 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"tracker", "huber_px", &c.tracker.huber_px, "robust weight: quadratic within, linear beyond"},
       {"tracker", "max_angle_deg", &c.tracker.max_angle_deg, "gradient directions of a tracking match agree within this"},
       {"tracker", "prior_rotation_sigma", &c.tracker.prior_rotation_sigma, "rad: noise of odometry's rotation, no gyro (lambda_w = 1/sigma^2)"},
-      {"tracker", "gyro_rotation_sigma", &c.tracker.gyro_rotation_sigma, "rad: noise of a gyro's rotation over a frame, its bias taken out"},
+      {"tracker", "gyro_rotation_sigma", &c.tracker.gyro_rotation_sigma, "rad: least noise of a gyro's rotation over a frame, its bias taken out"},
       {"tracker", "gyro_bias_sigma", &c.tracker.gyro_bias_sigma, "rad/s: the gyro's bias before any frame is tracked"},
       {"tracker", "gyro_bias_gain", &c.tracker.gyro_bias_gain, "share of the way the gyro bias estimate moves each tracked frame (0: none)"},
       {"tracker", "prior_translation_sigma", &c.tracker.prior_translation_sigma, "m: noise of a measured translation, odometry (lambda_v)"},

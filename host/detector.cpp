@@ -269,7 +269,6 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     } else {
       TrackerParams params = config_.tracker;
       if (config_.mode == Mode::mono) params.effective_edges = config_.mono_effective_edges;
-      params.gyro_rotation_sigma = gyro_bias_.rotation_sigma(dt);
       const TrackResult tr = track(tracked, left_edges_, field_, geometry_, prior, params, glue_threads_);
       r.tracking_lost = tr.lost;
       // Lost: stereo starts the map afresh rather than carry depths with a wrong

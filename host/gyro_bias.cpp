@@ -8,7 +8,9 @@ namespace thinobs {
 
 MotionPrior GyroBias::corrected(const MotionPrior& raw, double dt) const {
   MotionPrior p = raw;
-  if (raw.gyro) p.T_new_current.linear() = exp_rotation(rate_error_ * dt) * raw.T_new_current.linear();
+  if (!raw.gyro) return p;
+  p.T_new_current.linear() = exp_rotation(rate_error_ * dt) * raw.T_new_current.linear();
+  p.rotation_sigma = rotation_sigma(dt);
   return p;
 }
 
@@ -25,8 +27,9 @@ double GyroBias::rotation_sigma(double dt) const {
 
 void GyroBias::update(const MotionPrior& raw, double dt, const TrackResult& tracked) {
   if (!raw.gyro || tracked.lost || !(dt > 0)) return;
-  const Eigen::Matrix3d used = corrected(raw, dt).T_new_current.linear();
-  const double prior_var = std::pow(rotation_sigma(dt), 2);
+  const MotionPrior prior = corrected(raw, dt);
+  const Eigen::Matrix3d& used = prior.T_new_current.linear();
+  const double prior_var = prior.rotation_sigma * prior.rotation_sigma;
   const Eigen::Matrix3d& R = tracked.T_new_current.linear();
   const double gain = params_.gyro_bias_gain;
   rate_error_ += gain * (log_rotation(R * raw.T_new_current.linear().transpose()) / dt - rate_error_);

@@ -6,9 +6,9 @@
 // edges set the rotation, and they trade pitch for vertical translation
 // (distant edges cannot tell them apart): a steady 0.3 mm a frame of vertical
 // error, which fakes a tenth of a cable's vertical parallax 1 m ahead, the
-// parallax its depth comes from (docs/DETECTOR.md). Each tracked frame tells how far the rotation was off
-// the gyro's; the average of that, per second, is the bias, and it is taken
-// out of the next priors.
+// parallax its depth comes from (docs/DETECTOR.md). Each tracked frame tells
+// how far the rotation was off the gyro's; the average of that, per second,
+// is the bias, and it is taken out of the next priors.
 //
 // How far off the corrected prior still is, as the frames show it, is its
 // weight in the tracker: a bias larger than expected (an uncalibrated gyro)
@@ -25,12 +25,13 @@ class GyroBias {
  public:
   // Uses p.gyro_rotation_sigma, gyro_bias_sigma and gyro_bias_gain.
   explicit GyroBias(const TrackerParams& p) : params_(p) {}
-  // The prior, its rotation corrected by the bias learnt so far (a prior
-  // whose rotation is not the gyro's: unchanged). dt: the frame's time [s].
+  // The prior, its rotation corrected by the bias learnt so far and its
+  // rotation_sigma set (a prior whose rotation is not the gyro's: unchanged).
+  // dt: the frame's time [s].
   MotionPrior corrected(const MotionPrior& raw, double dt) const;
   // The rotation sigma [rad] the corrected prior has over a frame of dt.
   double rotation_sigma(double dt) const;
-  // A frame tracked from `corrected(raw, dt)` with `rotation_sigma(dt)`.
+  // A frame tracked from `corrected(raw, dt)`.
   void update(const MotionPrior& raw, double dt, const TrackResult& tracked);
   // The gyro prior's rotation error per second (new camera frame) as learnt:
   // the true rotation is about exp(rate_error * dt) times the gyro's.

@@ -47,6 +47,9 @@ struct MotionPrior {
   // Its rotation is the gyro's: integrated rates, whose bias is a steady
   // drift frame after frame (the detector estimates it and takes it out).
   bool gyro = false;
+  // rad: its rotation's noise where it is known better than TrackerParams'
+  // prior_rotation_sigma (a gyro's, its bias taken out: GyroBias); 0: not.
+  double rotation_sigma = 0;
   bool metric() const { return source == Source::odometry; }
 };
 

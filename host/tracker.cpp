@@ -107,7 +107,7 @@ Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges
   const Eigen::Vector3d rv = T.translation() - prior.T_new_current.translation();
   using Source = MotionPrior::Source;
   const double sw = prior.source == Source::constant_velocity ? p.guess_rotation_sigma
-                    : prior.gyro                                ? p.gyro_rotation_sigma
+                    : prior.rotation_sigma > 0                  ? prior.rotation_sigma
                                                                 : p.prior_rotation_sigma;
   const double sv = prior.source == Source::odometry ? p.prior_translation_sigma : p.guess_translation_sigma;
   const double lw = 1.0 / (sw * sw), lv = 1.0 / (sv * sv);

@@ -26,10 +26,13 @@ struct TrackerParams {
   double max_angle_deg = 45;       // gradient directions of a match agree within this
   // Noise of Eq. 2's priors per frame: what odometry or a gyro measured, and
   // what constant velocity only guesses (lambda = 1 / sigma^2).
-  double prior_rotation_sigma = 0.002;    // rad: a rotation from odometry (its yaw; pitch and roll unseen)
-  // rad: a gyro's rotation over one frame, its bias taken out (gyro_bias_gain):
-  // what remains is its noise, a MEMS gyro's (EuRoC's ADIS16448: 1.7e-4
-  // rad/s/sqrt(Hz), 4e-5 rad over 50 ms), and the bias estimate's error.
+  // rad: a measured rotation whose prior has no rotation_sigma of its own
+  // (odometry's: its yaw, pitch and roll unseen; a gyro's without GyroBias)
+  double prior_rotation_sigma = 0.002;
+  // rad: the least noise of a gyro's rotation over one frame, its bias taken
+  // out (GyroBias, which weights the prior by its error as tracking sees it):
+  // a MEMS gyro's noise (EuRoC's ADIS16448: 1.7e-4 rad/s/sqrt(Hz), 4e-5 rad
+  // over 50 ms) and the bias estimate's error.
   double gyro_rotation_sigma = 0.00025;
   // Each tracked frame moves the gyro bias estimate this share of the way to
   // what the frame's tracked rotation says (0: no estimate). A gyro's bias

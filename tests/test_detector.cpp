@@ -99,7 +99,8 @@ TEST(Detector, LearnsTheGyroBiasAndTracksTheTrueRotation) {
       in.t = frame->t, in.left = frame->left, in.right = frame->right;
       if (i > 0) {
         in.prior = priors.between(seq.timestamp(i - 1), frame->t);
-        in.prior->T_new_current.linear() = exp_rotation(extra_bias * 0.05) * in.prior->T_new_current.linear();
+        const double dt = (frame->t - seq.timestamp(i - 1)) * 1e-9;
+        in.prior->T_new_current.linear() = exp_rotation(extra_bias * dt) * in.prior->T_new_current.linear();
       }
       const FrameResult r = det.process(in);
       if (i < 20) continue;
