@@ -39,9 +39,10 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"tracker", "huber_px", &c.tracker.huber_px, "robust weight: quadratic within, linear beyond"},
       {"tracker", "max_angle_deg", &c.tracker.max_angle_deg, "gradient directions of a tracking match agree within this"},
       {"tracker", "prior_rotation_sigma", &c.tracker.prior_rotation_sigma, "rad: noise of odometry's rotation, no gyro (lambda_w = 1/sigma^2)"},
-      {"tracker", "gyro_rotation_sigma", &c.tracker.gyro_rotation_sigma, "rad: least noise of a gyro's rotation over a frame, its bias taken out"},
-      {"tracker", "gyro_bias_sigma", &c.tracker.gyro_bias_sigma, "rad/s: the gyro's bias before any frame is tracked"},
-      {"tracker", "gyro_bias_gain", &c.tracker.gyro_bias_gain, "share of the way the gyro bias estimate moves each tracked frame (0: none)"},
+      {"tracker", "gyro_rotation_sigma", &c.tracker.gyro_rotation_sigma, "rad: noise of a gyro's rotation over a frame, its bias taken out"},
+      {"tracker", "learn_gyro_bias", &c.tracker.learn_gyro_bias, "1: learn the gyro's bias from tracking and take it out; 0: the gyro as it is"},
+      {"tracker", "gyro_bias_sigma", &c.tracker.gyro_bias_sigma, "rad/s: the gyro's bias expected before any frame is tracked"},
+      {"tracker", "gyro_bias_walk", &c.tracker.gyro_bias_walk, "rad/s per sqrt(s): how fast the gyro's bias wanders"},
       {"tracker", "prior_translation_sigma", &c.tracker.prior_translation_sigma, "m: noise of a measured translation, odometry (lambda_v)"},
       {"tracker", "guess_rotation_sigma", &c.tracker.guess_rotation_sigma, "rad: noise of a constant-velocity rotation (no odometry, no gyro)"},
       {"tracker", "guess_translation_sigma", &c.tracker.guess_translation_sigma, "m: noise of a constant-velocity translation (no odometry)"},
@@ -143,8 +144,10 @@ bool load_config(const std::filesystem::path& file, DetectorConfig& config) {
   const ThresholdControl& t = config.threshold;
   if (!(0 < t.min_gain && t.min_gain <= t.gain)) throw InputError::at(file, 0, "threshold needs 0 < min_gain <= gain");
   const TrackerParams& k = config.tracker;
-  if (!(k.gyro_rotation_sigma > 0 && k.gyro_bias_sigma >= 0 && k.gyro_bias_gain >= 0 && k.gyro_bias_gain <= 1))
-    throw InputError::at(file, 0, "tracker needs gyro_rotation_sigma > 0, gyro_bias_sigma >= 0 and 0 <= gyro_bias_gain <= 1");
+  if (!(k.gyro_rotation_sigma > 0 && k.gyro_bias_sigma >= 0 && k.gyro_bias_walk >= 0 &&
+        (k.learn_gyro_bias == 0 || k.learn_gyro_bias == 1)))
+    throw InputError::at(file, 0,
+                         "tracker needs gyro_rotation_sigma > 0, gyro_bias_sigma >= 0, gyro_bias_walk >= 0 and learn_gyro_bias 0 or 1");
   return volume;
 }
 

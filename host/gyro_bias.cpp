@@ -14,35 +14,31 @@ MotionPrior GyroBias::corrected(const MotionPrior& raw, double dt) const {
   return p;
 }
 
-double GyroBias::error_var_at(double dt) const {
-  if (error_var_ < 0) return std::pow(params_.gyro_bias_sigma * dt, 2);
-  // A bias's error grows with the time: a frame after a skipped one has twice the rotation error.
-  const double scale = dt / error_dt_;
-  return error_var_ * scale * scale;
-}
+double GyroBias::error_var_at(double dt) const { return bias_var_ * dt * dt; }
 
 double GyroBias::rotation_sigma(double dt) const {
   return std::max(params_.gyro_rotation_sigma, std::sqrt(error_var_at(dt)));
 }
 
 void GyroBias::update(const MotionPrior& raw, double dt, const TrackResult& tracked) {
-  if (!raw.gyro || tracked.lost || !(dt > 0)) return;
+  if (!raw.gyro || tracked.lost || !(dt > 0) || !params_.learn_gyro_bias) return;
   const MotionPrior prior = corrected(raw, dt);
-  const Eigen::Matrix3d& used = prior.T_new_current.linear();
   const double prior_var = prior.rotation_sigma * prior.rotation_sigma;
-  const Eigen::Matrix3d& R = tracked.T_new_current.linear();
-  const double gain = params_.gyro_bias_gain;
-  rate_error_ += gain * (log_rotation(R * raw.T_new_current.linear().transpose()) / dt - rate_error_);
-  // The corrected prior's error: how far the edges alone would have moved the
-  // rotation off it. A tight prior holds the tracked pose near itself however
-  // wrong it is, so the tracked move is divided by the share the edges had in
-  // it (1 - posterior variance / prior variance).
-  const double edge_share = std::clamp(1 - tracked.covariance.topLeftCorner<3, 3>().trace() / 3 / prior_var, 0.1, 1.0);
-  const double seen = log_rotation(R * used.transpose()).squaredNorm() / 3 / (edge_share * edge_share);
-  // Averaged over frames; at once when a frame is 3 sigma off (a bias larger than expected, not yet learnt).
-  const double before = error_var_ >= 0 ? error_var_at(dt) : prior_var;
-  error_var_ = seen > 9 * std::max(before, prior_var) ? seen : before + gain * (seen - before);
-  error_dt_ = dt;
+  // Scalar per axis: the edges alone would have put the rotation y off the
+  // corrected prior, E[y y'] = prior_var + edge_var; the tracked pose moved
+  // share * y, share = prior_var / (prior_var + edge_var) = 1 - posterior / prior variance.
+  const double share = std::clamp(1 - tracked.covariance.topLeftCorner<3, 3>().trace() / 3 / prior_var, 0.05, 1.0);
+  const Eigen::Vector3d y = log_rotation(tracked.T_new_current.linear() * prior.T_new_current.linear().transpose()) / share;
+  const double edge_var = prior_var * (1 - share) / share;
+  const double noise_var = edge_var + params_.gyro_rotation_sigma * params_.gyro_rotation_sigma;
+  // A bias larger than expected (an uncalibrated gyro): y 3 sigma off. Its
+  // size is what this frame shows.
+  if (y.squaredNorm() / 3 > 9 * (prior_var + edge_var)) bias_var_ = std::max(bias_var_, y.squaredNorm() / 3 / (dt * dt));
+  // Kalman filter on the bias [rad/s]: y / dt measures what is left of it,
+  // with the edges' error and the gyro's noise.
+  const double K = bias_var_ / (bias_var_ + noise_var / (dt * dt));
+  rate_error_ += K * y / dt;
+  bias_var_ = (1 - K) * bias_var_ + std::pow(params_.gyro_bias_walk, 2) * dt;
 }
 
 }  // namespace thinobs

@@ -7,13 +7,14 @@
 // (distant edges cannot tell them apart): a steady 0.3 mm a frame of vertical
 // error, which fakes a tenth of a cable's vertical parallax 1 m ahead, the
 // parallax its depth comes from (docs/DETECTOR.md). Each tracked frame tells
-// how far the rotation was off the gyro's; the average of that, per second,
-// is the bias, and it is taken out of the next priors.
-//
-// How far off the corrected prior still is, as the frames show it, is its
-// weight in the tracker: a bias larger than expected (an uncalibrated gyro)
-// loosens the prior at the first frame that shows it, rather than holding the
-// pose on a wrong rotation.
+// how far the rotation was off the gyro's, and how well it knows (the
+// tracker's covariance); a Kalman filter on the bias weighs them, and the
+// bias is taken out of the next priors. The filter's variance is the prior's
+// weight in the tracker: edges that err (a wall ahead cannot tell pitch from
+// vertical translation) move the estimate little and do not loosen the
+// prior. A bias larger than expected (an uncalibrated gyro) is taken as what
+// the first frame that shows it says, rather than holding the pose on a
+// wrong rotation.
 #include <Eigen/Core>
 
 #include "host/motion_prior.hpp"
@@ -23,8 +24,8 @@ namespace thinobs {
 
 class GyroBias {
  public:
-  // Uses p.gyro_rotation_sigma, gyro_bias_sigma and gyro_bias_gain.
-  explicit GyroBias(const TrackerParams& p) : params_(p) {}
+  // Uses p.gyro_rotation_sigma, learn_gyro_bias, gyro_bias_sigma and gyro_bias_walk.
+  explicit GyroBias(const TrackerParams& p) : params_(p), bias_var_(p.gyro_bias_sigma * p.gyro_bias_sigma) {}
   // The prior, its rotation corrected by the bias learnt so far and its
   // rotation_sigma set (a prior whose rotation is not the gyro's: unchanged).
   // dt: the frame's time [s].
@@ -40,9 +41,8 @@ class GyroBias {
  private:
   TrackerParams params_;
   Eigen::Vector3d rate_error_ = Eigen::Vector3d::Zero();
-  double error_var_ = -1;  // the corrected prior's error per axis over a frame of error_dt_ [rad^2]; -1: no frame yet
-  double error_dt_ = 0;
-  double error_var_at(double dt) const;  // error_var_ over a frame of dt
+  double bias_var_;  // of rate_error_, per axis [rad^2/s^2]
+  double error_var_at(double dt) const;  // the corrected prior's error per axis over a frame of dt [rad^2]
 };
 
 }  // namespace thinobs

@@ -22,26 +22,33 @@ struct TrackedEdge {
 
 struct TrackerParams {
   double search_radius_px = 10;    // a warped edge matches the nearest new edge within this distance
-  double huber_px = 2;             // robust weight: quadratic within, linear beyond
+  // Robust weight: quadratic within, linear beyond. About twice a match's
+  // noise (matched residuals' rms 0.8-1.1 px, temporal_sigma_px 0.5): edges
+  // whose map depth is off pull the step less (RESULTS.md: at 2 px, tracking
+  // on the map's depths shortened a forward step by 4 %, on the true ones not).
+  double huber_px = 1;
   double max_angle_deg = 45;       // gradient directions of a match agree within this
   // Noise of Eq. 2's priors per frame: what odometry or a gyro measured, and
   // what constant velocity only guesses (lambda = 1 / sigma^2).
   // rad: a measured rotation whose prior has no rotation_sigma of its own
   // (odometry's: its yaw, pitch and roll unseen; a gyro's without GyroBias)
   double prior_rotation_sigma = 0.002;
-  // rad: the least noise of a gyro's rotation over one frame, its bias taken
-  // out (GyroBias, which weights the prior by its error as tracking sees it):
+  // rad: the noise of a gyro's rotation over one frame, its bias taken out:
   // a MEMS gyro's noise (EuRoC's ADIS16448: 1.7e-4 rad/s/sqrt(Hz), 4e-5 rad
-  // over 50 ms) and the bias estimate's error.
+  // over 50 ms) and what the bias estimate cannot follow.
   double gyro_rotation_sigma = 0.00025;
-  // Each tracked frame moves the gyro bias estimate this share of the way to
-  // what the frame's tracked rotation says (0: no estimate). A gyro's bias
+  // 1: learn the gyro's bias from the tracked frames and take it out of the
+  // priors (GyroBias); 0: the gyro's rotation as it is. A gyro's bias
   // (0.003 rad/s, 1.5e-4 rad a frame at 20 Hz) is the prior's largest error.
-  double gyro_bias_gain = 0.1;
+  int learn_gyro_bias = 1;
   // rad/s: the bias expected of the gyro before any frame is tracked (one
   // calibrated at rest: a few mrad/s). A larger one (EuRoC V1_01's raw gyro:
-  // 0.08 rad/s) loosens the prior at the first frame that shows it (GyroBias).
+  // 0.08 rad/s) is taken as what the first frame that shows it says (GyroBias).
   double gyro_bias_sigma = 0.005;
+  // rad/s per sqrt(s): how fast the bias wanders (temperature): MEMS gyros'
+  // bias instability is 1e-4 to 1e-3 rad/s over minutes. It keeps the
+  // estimate following rather than frozen.
+  double gyro_bias_walk = 0.0005;
   double prior_translation_sigma = 0.002; // m: a measured translation (odometry)
   double guess_rotation_sigma = 0.02;     // rad: a constant-velocity rotation
   double guess_translation_sigma = 0.02;  // m: a constant-velocity translation

@@ -119,7 +119,7 @@ TEST(Detector, LearnsTheGyroBiasAndTracksTheTrueRotation) {
   double gyro_error = 0, unused = 0;
   const double learnt = mean_error_late(DetectorConfig{}, gyro_error);
   DetectorConfig no_estimate;
-  no_estimate.tracker.gyro_bias_gain = 0;
+  no_estimate.tracker.learn_gyro_bias = 0;
   const double unlearnt = mean_error_late(no_estimate, unused);
   EXPECT_GT(gyro_error, 1.5e-3);
   EXPECT_LT(learnt, 0.5 * gyro_error);

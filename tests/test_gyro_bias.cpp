@@ -27,9 +27,11 @@ MotionPrior gyro_prior(const Eigen::Matrix3d& truth, const Eigen::Vector3d& bias
   return p;
 }
 
-TrackResult tracked_from(const MotionPrior& used, double prior_sigma, const Eigen::Matrix3d& truth, double edge_sigma) {
+// edge_error: where the edges alone put the rotation, off the truth.
+TrackResult tracked_from(const MotionPrior& used, double prior_sigma, const Eigen::Matrix3d& truth, double edge_sigma,
+                         const Eigen::Vector3d& edge_error = Eigen::Vector3d::Zero()) {
   const double prior_info = 1 / (prior_sigma * prior_sigma), edge_info = 1 / (edge_sigma * edge_sigma);
-  const Eigen::AngleAxisd off(truth * used.T_new_current.linear().transpose());
+  const Eigen::AngleAxisd off(exp_rotation(edge_error) * truth * used.T_new_current.linear().transpose());
   TrackResult r;
   r.T_new_current.linear() =
       exp_rotation(off.angle() * off.axis() * edge_info / (edge_info + prior_info)) * used.T_new_current.linear();
@@ -61,7 +63,7 @@ TEST(GyroBias, LearnsAConstantBiasAndTakesItOut) {
             0.2 * angle(raw.T_new_current.linear() * true_rotation(60).transpose()));
 }
 
-TEST(GyroBias, ABiasLargerThanExpectedLoosensThePriorAtOnce) {
+TEST(GyroBias, ABiasLargerThanExpectedIsTakenOutAtOnce) {
   // EuRoC's V1_01: 0.08 rad/s about one axis, 4 mrad a frame, where a
   // calibrated gyro's few mrad/s are expected.
   const Eigen::Vector3d bias(0, 0, 0.08);
@@ -69,7 +71,11 @@ TEST(GyroBias, ABiasLargerThanExpectedLoosensThePriorAtOnce) {
   GyroBias g{p};
   EXPECT_NEAR(g.rotation_sigma(kDt), p.gyro_rotation_sigma, 1e-12);
   run(g, bias, 1, 3e-4);
-  EXPECT_GT(g.rotation_sigma(kDt), 2e-3);
+  // After the first frame the next prior is off by less than its own sigma:
+  // the bias is mostly out, and what is left is in the prior's weight.
+  const MotionPrior next = g.corrected(gyro_prior(true_rotation(1), bias), kDt);
+  EXPECT_LT(angle(next.T_new_current.linear() * true_rotation(1).transpose()), next.rotation_sigma);
+  EXPECT_LT(angle(next.T_new_current.linear() * true_rotation(1).transpose()), 1e-3);
   // Held at its expected weight, uncorrected, the prior would keep the pose
   // mrad off; learnt, the bias is gone and the prior tightens again.
   const TrackResult held =
@@ -78,6 +84,29 @@ TEST(GyroBias, ABiasLargerThanExpectedLoosensThePriorAtOnce) {
   GyroBias learning{p};
   EXPECT_LT(run(learning, bias, 40, 3e-4), 3e-4);
   EXPECT_LT(learning.rotation_sigma(kDt), 1e-3);
+}
+
+TEST(GyroBias, EdgesThatErrAsTheySayDoNotLoosenThePrior) {
+  // A wall ahead: the edges cannot tell pitch from vertical translation, and
+  // their rotation errs by 2 mrad a frame, as their covariance says. That is
+  // their error, not the gyro's: the prior stays at its noise, the bias near 0.
+  // (Counting the edges' error as the prior's loosened it to about 2 mrad.)
+  const double edge_sigma = 2e-3;
+  TrackerParams p;
+  GyroBias g{p};
+  unsigned state = 12345;
+  const auto uniform = [&] {  // deterministic, in (-1, 1)
+    state = state * 1664525u + 1013904223u;
+    return (state >> 8) / double(1 << 23) - 1;
+  };
+  for (int k = 0; k < 200; ++k) {
+    const MotionPrior raw = gyro_prior(true_rotation(k), Eigen::Vector3d::Zero());
+    // Uniform in (-a, a) has sigma a / sqrt(3).
+    const Eigen::Vector3d error = std::sqrt(3.0) * edge_sigma * Eigen::Vector3d(uniform(), uniform(), uniform());
+    g.update(raw, kDt, tracked_from(g.corrected(raw, kDt), g.rotation_sigma(kDt), true_rotation(k), edge_sigma, error));
+  }
+  EXPECT_LT(g.rotation_sigma(kDt), 1.5 * p.gyro_rotation_sigma);
+  EXPECT_LT(g.rate_error().norm() * kDt, p.gyro_rotation_sigma);
 }
 
 TEST(GyroBias, AFrameAfterASkippedOneHasTwiceTheError) {
