@@ -28,12 +28,14 @@ void GyroBias::update(const MotionPrior& raw, double dt, const TrackResult& trac
   // corrected prior, E[y y'] = prior_var + edge_var; the tracked pose moved
   // share * y, share = prior_var / (prior_var + edge_var) = 1 - posterior / prior variance.
   const double share = std::clamp(1 - tracked.covariance.topLeftCorner<3, 3>().trace() / 3 / prior_var, 0.05, 1.0);
-  const Eigen::Vector3d y = log_rotation(tracked.T_new_current.linear() * prior.T_new_current.linear().transpose()) / share;
+  const Eigen::Vector3d y =
+      log_rotation(tracked.T_new_current.linear() * prior.T_new_current.linear().transpose()) / share;
   const double edge_var = prior_var * (1 - share) / share;
   const double noise_var = edge_var + params_.gyro_rotation_sigma * params_.gyro_rotation_sigma;
   // A bias larger than expected (an uncalibrated gyro): y 3 sigma off. Its
   // size is what this frame shows.
-  if (y.squaredNorm() / 3 > 9 * (prior_var + edge_var)) bias_var_ = std::max(bias_var_, y.squaredNorm() / 3 / (dt * dt));
+  if (y.squaredNorm() / 3 > 9 * (prior_var + edge_var))
+    bias_var_ = std::max(bias_var_, y.squaredNorm() / 3 / (dt * dt));
   // Kalman filter on the bias [rad/s]: y / dt measures what is left of it,
   // with the edges' error and the gyro's noise.
   const double K = bias_var_ / (bias_var_ + noise_var / (dt * dt));
