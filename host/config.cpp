@@ -62,6 +62,7 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"mapping", "min_aperture_cos", &c.min_aperture_cos, "a match's variance grows as 1/cos^2 (edge normal to search line), cos >= this"},
       {"mapping", "temporal_frames", &c.temporal_frames, "stereo: the temporal search looks this many frames back"},
       {"mapping", "track_sigma_px", &c.track_sigma_px, "px: only edges whose disparity sigma is below this carry the pose"},
+      {"mapping", "track_min_frames", &c.track_min_frames, "stereo: edges matched in this many frames carry the pose first; the rest fill the tracker's budget"},
       {"mapping", "output_sigma_px", &c.output_sigma_px, "px: edges whose disparity sigma is above this are not written out"},
       {"mono", "initial_rho", &c.mono_initial_rho, "1/m: a new edge's inverse depth before its first observation (mono)"},
       {"mono", "initial_sigma", &c.mono_initial_sigma, "1/m: and its sigma, fused with that observation"},
@@ -143,6 +144,7 @@ bool load_config(const std::filesystem::path& file, DetectorConfig& config) {
     throw InputError::at(file, 0, "volume needs x_min < x_max, y_min < y_max and z_min < z_max");
   const ThresholdControl& t = config.threshold;
   if (!(0 < t.min_gain && t.min_gain <= t.gain)) throw InputError::at(file, 0, "threshold needs 0 < min_gain <= gain");
+  if (config.track_min_frames < 0) throw InputError::at(file, 0, "mapping needs track_min_frames >= 0");
   const TrackerParams& k = config.tracker;
   if (!(k.gyro_rotation_sigma > 0 && k.gyro_bias_sigma >= 0 && k.gyro_bias_walk >= 0 &&
         (k.learn_gyro_bias == 0 || k.learn_gyro_bias == 1)))

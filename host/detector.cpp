@@ -20,6 +20,14 @@ double aperture_factor(float gx, float gy, double dir_x, double dir_y, double mi
   return 1.0 / (c * c);
 }
 
+// Keeps `count` of the edges, every k-th: spread over the image as the list is.
+void keep_spread(std::vector<TrackedEdge>& edges, int count) {
+  if (static_cast<int>(edges.size()) <= count) return;
+  const double stride = static_cast<double>(edges.size()) / count;
+  for (int k = 0; k < count; ++k) edges[k] = edges[static_cast<std::size_t>(k * stride)];
+  edges.resize(count);
+}
+
 }  // namespace
 
 Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geometry,
@@ -251,15 +259,29 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     // translation, and over a short step its uncertainty hardly shows in the image.
     const double max_sigma =
         config_.mode == Mode::stereo ? config_.track_sigma_px / geometry_.disparity_scale() : config_.mono_track_sigma;
+    // Stereo: edges whose depth has been matched again in a later frame carry
+    // the pose first. A first match searched the whole row, and a wrong one
+    // there is more often nearer than the truth (most of the row lies at
+    // larger disparities than most of a scene): such edges shortened the
+    // tracked forward step by 17 % on catenary_light, the confirmed ones not
+    // (RESULTS.md). The others fill what is left of the tracker's budget.
+    const int min_frames = config_.mode == Mode::stereo ? config_.track_min_frames : 0;
+    std::vector<TrackedEdge>& unconfirmed = unconfirmed_;
+    unconfirmed.clear();
     for (const DetectedEdge& e : previous_)
       if (e.rho > 0 && e.sigma < max_sigma)
-        tracked.push_back({Eigen::Vector2d(e.sx, e.sy), Eigen::Vector2d(e.gx, e.gy), {e.rho, e.sigma * e.sigma}});
+        (e.frames >= min_frames ? tracked : unconfirmed)
+            .push_back({Eigen::Vector2d(e.sx, e.sy), Eigen::Vector2d(e.gx, e.gy), {e.rho, e.sigma * e.sigma}});
     // A few thousand edges spread over the image carry the pose as well as all
     // of them (the edge term is capped at effective_edges anyway); more only cost time.
-    if (config_.tracker.max_edges > 0 && static_cast<int>(tracked.size()) > config_.tracker.max_edges) {
-      const double stride = static_cast<double>(tracked.size()) / config_.tracker.max_edges;
-      for (int k = 0; k < config_.tracker.max_edges; ++k) tracked[k] = tracked[static_cast<std::size_t>(k * stride)];
-      tracked.resize(config_.tracker.max_edges);
+    const int budget = config_.tracker.max_edges;
+    if (budget == 0) {
+      tracked.insert(tracked.end(), unconfirmed.begin(), unconfirmed.end());
+    } else if (static_cast<int>(tracked.size()) >= budget) {
+      keep_spread(tracked, budget);
+    } else {
+      keep_spread(unconfirmed, budget - static_cast<int>(tracked.size()));
+      tracked.insert(tracked.end(), unconfirmed.begin(), unconfirmed.end());
     }
     if (config_.mode == Mode::mono && static_cast<int>(tracked.size()) < config_.tracker.min_matches) {
       // Mono without a map that could carry the pose (the start, or tracking

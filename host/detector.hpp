@@ -67,6 +67,7 @@ struct DetectorConfig {
   double temporal_sigma_px = 0.5;        // position noise of one clean temporal match [px]
   double min_parallax_px = 1.0;          // a shorter epipolar segment tells nothing
   double track_sigma_px = 2.0;           // only edges whose disparity sigma is below this carry the pose
+  int track_min_frames = 2;              // stereo: edges matched in this many frames carry it first (the rest fill in)
   double output_sigma_px = 8.0;          // results carry only edges whose disparity sigma is below this
   double min_aperture_cos = 0.3;         // a match's variance grows as 1/cos^2 of the angle between the
                                          // edge normal and the search line, up to 1/min_aperture_cos^2
@@ -166,7 +167,7 @@ class Detector {
   std::vector<SearchRequest> requests_;
   std::vector<SearchResult> results_;
   std::vector<InverseDepth> state_;            // the new edges' depth state while it is built
-  std::vector<TrackedEdge> tracked_;
+  std::vector<TrackedEdge> tracked_, unconfirmed_;
   struct Segment {                             // a temporal search's epipolar segment
     Eigen::Vector3d a, b;
     double rho_lo, rho_hi;

@@ -48,6 +48,7 @@ TEST(Config, MistakesStopWithFileAndLine) {
   EXPECT_NE(error_of("volume:\n  z_min: 2\n").find("z_min < z_max"), std::string::npos);
   EXPECT_NE(error_of("threshold:\n  min_gain: 0\n").find("threshold needs 0 < min_gain <= gain"), std::string::npos);
   EXPECT_NE(error_of("threshold:\n  gain: 0.05\n").find("min_gain <= gain"), std::string::npos);
+  EXPECT_NE(error_of("mapping:\n  track_min_frames: -1\n").find("track_min_frames >= 0"), std::string::npos);
   EXPECT_NE(error_of("tracker:\n  gyro_bias_walk: -1\n").find("gyro_bias_walk >= 0"), std::string::npos);
   EXPECT_NE(error_of("tracker:\n  learn_gyro_bias: 2\n").find("learn_gyro_bias 0 or 1"), std::string::npos);
   EXPECT_NE(error_of("tracker:\n  gyro_rotation_sigma: 0\n").find("gyro_rotation_sigma > 0"), std::string::npos);

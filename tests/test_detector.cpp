@@ -1,6 +1,10 @@
 // The detector end to end on a generated sequence (the default backend, simd).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "fixtures.hpp"
@@ -124,6 +128,26 @@ TEST(Detector, LearnsTheGyroBiasAndTracksTheTrueRotation) {
   EXPECT_GT(gyro_error, 1.5e-3);
   EXPECT_LT(learnt, 0.5 * gyro_error);
   EXPECT_LT(learnt, 0.8 * unlearnt);
+}
+
+TEST(Detector, ConfirmedEdgesCarryThePoseAndTheRestFillIn) {
+  const fs::path seq_dir = pole_sequence();
+  const Sequence seq = Sequence::open(seq_dir);
+  const auto motion = [&](int min_frames, const std::string& name) {
+    cli::RunOptions o;
+    o.config.track_min_frames = min_frames;
+    const fs::path out = test::scratch(name);
+    cli::run_detector(seq, out, o);
+    std::ifstream in(out / "summary.json");
+    return nlohmann::json::parse(in)["motion"];
+  };
+  const auto all = motion(0, "det_confirmed_0"), confirmed = motion(2, "det_confirmed_2"),
+             none = motion(1000, "det_confirmed_none");
+  std::printf("step error: all edges %.4f, confirmed first %.4f\n", all["step_translation_error_share"].get<double>(),
+              confirmed["step_translation_error_share"].get<double>());
+  // With no edge confirmed the others fill the whole budget: the same edges as with no preference.
+  EXPECT_EQ(none.dump(), all.dump());
+  EXPECT_LT(confirmed["step_translation_error_share"].get<double>(), all["step_translation_error_share"].get<double>());
 }
 
 TEST(Detector, MonoRefusesASequenceWithoutOdometry) {
