@@ -31,7 +31,7 @@ struct TrackerParams {
   // Noise of Eq. 2's priors per frame: what odometry or a gyro measured, and
   // what constant velocity only guesses (lambda = 1 / sigma^2).
   // rad: a measured rotation whose prior has no rotation_sigma of its own
-  // (odometry's: its yaw, pitch and roll unseen; a gyro's without GyroBias)
+  // (odometry's without a gyro: its yaw, pitch and roll unseen)
   double prior_rotation_sigma = 0.002;
   // rad: the noise of a gyro's rotation over one frame, its bias taken out:
   // a MEMS gyro's noise (EuRoC's ADIS16448: 1.7e-4 rad/s/sqrt(Hz), 4e-5 rad
