@@ -51,7 +51,7 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"tracker", "max_edges", &c.tracker.max_edges, "track with at most this many edges, every k-th of those certain enough (0: all)"},
       {"tracker", "min_matches", &c.tracker.min_matches, "fewer matched edges: tracking is lost, the map restarts"},
       {"tracker", "min_match_share", &c.tracker.min_match_share, "or fewer than this share of the tracked edges"},
-      {"mapping", "max_disparity_at_640", &c.max_disparity_at_640, "px: stereo search range at 640 wide, scaled with the width"},
+      {"mapping", "max_disparity_at_640", &c.max_disparity_at_640, "px: a new edge's stereo search range at 640 wide, scaled with the width (an edge with a depth follows it to 1 / max_rho)"},
       {"mapping", "stereo_sigma_px", &c.stereo_sigma_px, "px: disparity noise of one clean stereo match"},
       {"mapping", "temporal_sigma_px", &c.temporal_sigma_px, "px: position noise of one clean temporal match"},
       {"mapping", "propagate_match_px", &c.propagate_match_px, "px: a propagated edge takes the new edge within this"},

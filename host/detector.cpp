@@ -48,6 +48,14 @@ Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geomet
 void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state) {
   const double bf = geometry_.disparity_scale();
   const double max_disparity = config_.max_disparity_at_640 * geometry_.width / 640.0;
+  // A propagated edge follows its depth as near as the detector looks
+  // (1 / max_rho; the volume's near end): the row's first 64 px at 640 wide
+  // end at 0.94 m on the standard set's rig, and an obstacle approaching
+  // past that kept a disparity stuck there. New edges keep the shorter row:
+  // searched out to 240 px, the floor's soft texture at the bottom of the
+  // image finds matches at many disparities, and some land inside S
+  // (RESULTS.md: false alarms 0.3 -> 7.7 % at 128 px).
+  const double nearest_disparity = std::max(max_disparity, bf * config_.max_rho);
   requests_.resize(edges.size());
   const int n = static_cast<int>(edges.size());
 #pragma omp parallel for schedule(static) if (glue_threads_)  // each edge its own: results independent of the cores
@@ -63,7 +71,7 @@ void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& ed
     if (state[i].rho > 0) {  // a propagated edge: its 2-sigma interval only (paper Section 3.2)
       const double u = state[i].rho * bf, su = std::sqrt(state[i].variance) * bf;
       lo = std::max(0.0, u - std::max(2 * su, 1.0));
-      hi = std::min(max_disparity, u + std::max(2 * su, 1.0));
+      hi = std::min(nearest_disparity, u + std::max(2 * su, 1.0));
     }
     q.t_min = static_cast<float>(std::ceil(lo));
     q.t_max = static_cast<float>(hi);

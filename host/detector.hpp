@@ -36,7 +36,9 @@ struct DetectorConfig {
   SearchParams search;
   TrackerParams tracker;
   LabelParams labels;
-  double max_disparity_at_640 = 64;      // stereo search range, scaled with the width
+  // Stereo search range of a new edge [px] at 640 wide, scaled with the
+  // width; an edge with a depth searches around it, out to the disparity of 1 / max_rho.
+  double max_disparity_at_640 = 64;
   double stereo_sigma_px = 0.5;          // disparity noise of one clean stereo match [px]
   double propagate_match_px = 1.5;       // a propagated edge takes the new edge within this distance
   double process_sigma = 0.01;           // [1/m] per frame, what the motion model leaves out
@@ -63,7 +65,9 @@ struct DetectorConfig {
   // motion gives them little parallax per frame; 4 frames at 20 Hz are 0.2 s
   // (RESULTS.md: more frames add drift, fewer lose cables).
   int temporal_frames = 4;
-  double min_rho = 0.05, max_rho = 4.0;  // [1/m]: the depths a new edge is searched over (20 m to 0.25 m)
+  // [1/m]: the depths the temporal search looks over for a new edge (20 m to
+  // 0.25 m); a stereo edge with a depth follows it as near as max_rho.
+  double min_rho = 0.05, max_rho = 4.0;
   double temporal_sigma_px = 0.5;        // position noise of one clean temporal match [px]
   double min_parallax_px = 1.0;          // a shorter epipolar segment tells nothing
   double track_sigma_px = 2.0;           // only edges whose disparity sigma is below this carry the pose

@@ -1,6 +1,8 @@
 // The detector end to end on a generated sequence (the default backend, simd).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -9,6 +11,8 @@
 
 #include "fixtures.hpp"
 #include "host/io/csv.hpp"
+#include "host/io/pfm.hpp"
+#include "host/io/results.hpp"
 #include "tools/eval/evaluate.hpp"
 #include "tools/run.hpp"
 
@@ -148,6 +152,39 @@ TEST(Detector, ConfirmedEdgesCarryThePoseAndTheRestFillIn) {
   // With no edge confirmed the others fill the whole budget: the same edges as with no preference.
   EXPECT_EQ(none.dump(), all.dump());
   EXPECT_LT(confirmed["step_translation_error_share"].get<double>(), all["step_translation_error_share"].get<double>());
+}
+
+TEST(Detector, FollowsAnApproachingPoleNearerThanTheNewEdgesRange) {
+  // The pole comes to 0.64 m; at 320x240 a new edge's row search ends at
+  // 32 px, 0.94 m on this rig. Its pixels beyond that keep their depth from
+  // the stereo search around the depth they had.
+  const fs::path seq_dir = pole_sequence();
+  const Sequence seq = Sequence::open(seq_dir);
+  const fs::path out = test::scratch("det_pole_near");
+  cli::run_detector(seq, out, {});
+  const DetectorConfig defaults;
+  const double new_edge_range = defaults.max_disparity_at_640 * seq.geometry().width / 640.0;
+  const ResultFiles files{out};
+  std::vector<double> errors, sigmas;
+  for (const GroundTruthFrame& f : seq.gt_frames()) {
+    const cv::Mat1f gt = pfm::read(seq.gt_disparity_file(f.t)), found = pfm::read(files.disparity(f.t)),
+                    sigma = pfm::read(files.sigma(f.t));
+    const cv::Mat1b pole = cv::imread(seq.gt_obstacle_file(f.t).string(), cv::IMREAD_GRAYSCALE);
+    for (int y = 0; y < gt.rows; ++y)
+      for (int x = 0; x < gt.cols; ++x)
+        if (pole(y, x) && gt(y, x) > new_edge_range + 2 && std::isfinite(found(y, x)))
+          errors.push_back(std::abs(found(y, x) - gt(y, x))), sigmas.push_back(sigma(y, x));
+  }
+  ASSERT_GT(errors.size(), 200u) << "pole pixels with a disparity beyond " << new_edge_range << " px";
+  std::nth_element(sigmas.begin(), sigmas.begin() + sigmas.size() / 2, sigmas.end());
+  std::sort(errors.begin(), errors.end());
+  std::printf("%zu pole pixels beyond %.0f px: median error %.2f px p75 %.2f p90 %.2f, median sigma %.2f px\n",
+              errors.size(), new_edge_range, errors[errors.size() / 2], errors[errors.size() * 3 / 4],
+              errors[errors.size() * 9 / 10], sigmas[sigmas.size() / 2]);
+  // Left to the temporal search (forward motion: little parallax), the same
+  // pixels had a median error of 0.44 px, 2.65 px at the 90th percentile.
+  EXPECT_LT(errors[errors.size() / 2], 0.5);
+  EXPECT_LT(errors[errors.size() * 9 / 10], 1.0);
 }
 
 TEST(Detector, MonoRefusesASequenceWithoutOdometry) {
