@@ -49,9 +49,10 @@ void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& ed
   const double bf = geometry_.disparity_scale();
   const double max_disparity = config_.max_disparity_at_640 * geometry_.width / 640.0;
   // A propagated edge follows its depth as near as the detector looks
-  // (1 / max_rho; the volume's near end): the row's first 64 px at 640 wide
+  // (1 / max_rho: 0.25 m, where S begins): the row's first 64 px at 640 wide
   // end at 0.94 m on the standard set's rig, and an obstacle approaching
-  // past that kept a disparity stuck there. New edges keep the shorter row:
+  // past that lost its stereo matches (its interval clipped, then empty),
+  // left to the temporal search's small forward parallax. New edges keep the shorter row:
   // searched out to 240 px, the floor's soft texture at the bottom of the
   // image finds matches at many disparities, and some land inside S
   // (RESULTS.md: false alarms 0.3 -> 7.7 % at 128 px).
