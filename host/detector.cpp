@@ -52,10 +52,10 @@ void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& ed
   // (1 / max_rho: 0.25 m, where S begins): the row's first 64 px at 640 wide
   // end at 0.94 m on the standard set's rig, and an obstacle approaching
   // past that lost its stereo matches (its interval clipped, then empty),
-  // left to the temporal search's small forward parallax. New edges keep the shorter row:
-  // searched out to 240 px, the floor's soft texture at the bottom of the
-  // image finds matches at many disparities, and some land inside S
-  // (RESULTS.md: false alarms 0.3 -> 7.7 % at 128 px).
+  // left to the temporal search's small forward parallax. New edges keep
+  // the shorter row: searched further, the floor's soft texture at the
+  // bottom of the image finds matches at many disparities, and some land
+  // inside S (RESULTS.md: false alarms 0.3 -> 7.7 % at 128 px).
   const double nearest_disparity = std::max(max_disparity, bf * config_.max_rho);
   requests_.resize(edges.size());
   const int n = static_cast<int>(edges.size());

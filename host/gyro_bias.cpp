@@ -14,10 +14,8 @@ MotionPrior GyroBias::corrected(const MotionPrior& raw, double dt) const {
   return p;
 }
 
-double GyroBias::error_var_at(double dt) const { return bias_var_ * dt * dt; }
-
 double GyroBias::rotation_sigma(double dt) const {
-  return std::max(params_.gyro_rotation_sigma, std::sqrt(error_var_at(dt)));
+  return std::max(params_.gyro_rotation_sigma, std::sqrt(bias_var_ * dt * dt));  // the bias turns dt times its rate
 }
 
 void GyroBias::update(const MotionPrior& raw, double dt, const TrackResult& tracked) {

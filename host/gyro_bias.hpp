@@ -41,8 +41,7 @@ class GyroBias {
  private:
   TrackerParams params_;
   Eigen::Vector3d rate_error_ = Eigen::Vector3d::Zero();
-  double bias_var_;                      // of rate_error_, per axis [rad^2/s^2]
-  double error_var_at(double dt) const;  // the corrected prior's error per axis over a frame of dt [rad^2]
+  double bias_var_;  // of rate_error_, per axis [rad^2/s^2]
 };
 
 }  // namespace thinobs
