@@ -65,6 +65,24 @@ inline unsigned lane_bits(const xsimd::batch_bool<std::int32_t>& b) {
 #endif
 }
 
+// Stores the lanes of `v` whose bit is set in `bits`, in lane order, at `out`
+// and returns how many: a branch-free append (a walk's branch on whether a
+// lane group found anything mispredicts about every other group, and waits for
+// the gather). Writes up to kLanes values at `out`.
+inline int append_lanes(std::int32_t* out, const Lanes& v, unsigned bits) {
+#if XSIMD_WITH_AVX512F
+  // Compressed in a register, then stored: a compressing store to memory is microcoded on some CPUs.
+  _mm512_storeu_si512(out, _mm512_maskz_compress_epi32(static_cast<__mmask16>(bits), v));
+  return __builtin_popcount(bits);
+#else
+  alignas(64) std::int32_t lanes[kLanes];
+  v.store_aligned(lanes);
+  int n = 0;
+  for (int k = 0; k < kLanes; ++k) out[n] = lanes[k], n += static_cast<int>((bits >> k) & 1u);
+  return n;
+#endif
+}
+
 // Calls f(i) for each i in [0, n) with bytes[i] == value, in order, skipping
 // whole lane groups of other bytes (edge maps are mostly empty).
 template <class F>

@@ -29,24 +29,45 @@ void pixel_at(const SearchRequest& r, FloatLanes t, Lanes& x, Lanes& y) {
   y = xsimd::batch_cast<std::int32_t>(xsimd::floor(FloatLanes(r.origin_y) + t * FloatLanes(r.dir_y) + half));
 }
 
+// The walks' copy of the bits, in tiles: a word of 32 holds 8 x 4 pixels and
+// a cache line 4 x 4 words, a block of 32 x 16 pixels. A segment at any angle
+// then meets a new cache line every 16 to 32 steps, where in raster order a
+// steep one meets one nearly every step (the raster bits of a 1280x720 map
+// are 115 KB: the gathers went to L2).
+struct TileLayout {
+  std::int32_t blocks_per_row;
+  explicit TileLayout(int W) : blocks_per_row((W + 31) / 32) {}
+  std::size_t words(int H) const { return static_cast<std::size_t>(blocks_per_row) * ((H + 15) / 16) * 16; }
+  template <class Int>
+  Int word(const Int& x, const Int& y) const {
+    return (((y >> 4) * Int(blocks_per_row) + (x >> 5)) << 4) + (((y >> 2) & Int(3)) << 2) + ((x >> 3) & Int(3));
+  }
+  template <class Int>
+  Int bit(const Int& x, const Int& y) const {
+    return ((y & Int(3)) << 3) + (x & Int(7));
+  }
+};
+
 // One bit a pixel where the map has an edge, and before each word of 32 the
-// number of edges in the words before it. An epipolar segment crosses rows,
-// a new cache line of the index map (4 bytes a pixel) nearly every step; the
-// bits and counts are a 16th of it and stay in cache. With the edges in raster
-// order (EdgeMap's contract, checked here) an edge's index is its rank among
-// the bits; otherwise (a map made by hand) the index map says it.
+// number of edges in the words before it. With the edges in raster order
+// (EdgeMap's contract, checked here) an edge's index is its rank among the
+// bits; otherwise (a map made by hand) the index map says it.
 bool mark_edges(const EdgeMap& map, SearchWorkspace& ws) {
-  const std::size_t W = static_cast<std::size_t>(map.mask.cols),
-                    words = W * static_cast<std::size_t>(map.mask.rows) / 32 + 1;
+  const int W = map.mask.cols;
+  const std::size_t words = static_cast<std::size_t>(W) * static_cast<std::size_t>(map.mask.rows) / 32 + 1;
+  const TileLayout tiles(W);
   ws.edge_bits.assign(words, 0u);
+  ws.tile_bits.assign(tiles.words(map.mask.rows), 0u);
   ws.edges_before.resize(words);
   bool raster_order = true;
   std::size_t last = 0;
   for (std::size_t i = 0; i < map.edges.size(); ++i) {
-    const std::size_t at = static_cast<std::size_t>(map.edges[i].y) * W + static_cast<std::size_t>(map.edges[i].x);
+    const std::int32_t x = map.edges[i].x, y = map.edges[i].y;
+    const std::size_t at = static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
     raster_order = raster_order && (i == 0 || at > last);
     last = at;
     ws.edge_bits[at / 32] |= 1u << (at % 32);
+    ws.tile_bits[static_cast<std::size_t>(tiles.word(x, y))] |= 1u << tiles.bit(x, y);
   }
   std::int32_t before = 0;
   for (std::size_t w = 0; w < words; ++w) {
@@ -77,17 +98,20 @@ struct Targets {
   }
 };
 
-// The general walk: a lane group of steps at a time, the bits gathered.
-// Candidates go into `c` as the edges' indices.
+// The general walk: a lane group of steps at a time, the bits gathered, the
+// pixels found appended without a branch; then the candidates go into `c` as
+// the edges' indices.
 void walk(const SearchRequest& r, int W, int H, const Targets& targets, std::size_t i, SearchCandidates& c) {
-  const auto* words = reinterpret_cast<const std::int32_t*>(targets.ws.edge_bits.data());
+  const auto* words = reinterpret_cast<const std::int32_t*>(targets.ws.tile_bits.data());
+  const TileLayout tiles(W);
   const int steps_total = steps_of(r);
-  alignas(64) std::int32_t found[kLanes];
   // The pixels of the lane group before; none before step 0 (INT_MIN: a cast's
   // out-of-range value, never inside the image).
   constexpr std::int32_t kSign = std::numeric_limits<std::int32_t>::min();
   const Lanes sign(kSign), W_biased(W ^ kSign), H_biased(H ^ kSign);
   Lanes px = sign, py = sign;
+  std::int32_t* found = c.edge.data() + c.count;  // the pixels found, then their edges (room: SearchCandidates::reset)
+  std::size_t n = 0;
   for (int k0 = 0; k0 < steps_total; k0 += kLanes) {
     // Step k visits p(t_min + k); it is skipped outside the image or on the pixel of step k - 1.
     const FloatLanes k = FloatLanes(static_cast<float>(k0)) + targets.lane_steps;
@@ -99,14 +123,12 @@ void walk(const SearchRequest& r, int W, int H, const Targets& targets, std::siz
     const auto repeat = (x == shift_in(x, px)) && (y == shift_in(y, py));
     px = x, py = y;
     const auto visit = inside && !repeat;
-    const Lanes offset = xsimd::select(visit, y * Lanes(W) + x, Lanes(0));
-    const Lanes word = simd::gather(words, offset >> 5);
-    unsigned bits = lane_bits(visit && ((word >> (offset & Lanes(31))) & Lanes(1)) != Lanes(0));
-    if (!bits) continue;
-    offset.store_aligned(found);
-    for (; bits; bits &= bits - 1)
-      targets.add(targets.edge_at(found[__builtin_ctz(bits)]), static_cast<std::int32_t>(i), c);
+    const Lanes word = simd::gather(words, xsimd::select(visit, tiles.word(x, y), Lanes(0)));
+    const unsigned bits = lane_bits(visit && ((word >> tiles.bit(x, y)) & Lanes(1)) != Lanes(0));
+    n += static_cast<std::size_t>(append_lanes(found + n, y * Lanes(W) + x, bits));
   }
+  for (std::size_t j = 0; j < n; ++j) found[j] = targets.edge_at(found[j]);
+  for (std::size_t j = 0; j < n; ++j) targets.add(found[j], static_cast<std::int32_t>(i), c);
 }
 
 // A stereo request (along a row, one pixel a step): when its steps' pixels
