@@ -29,24 +29,57 @@ void pixel_at(const SearchRequest& r, FloatLanes t, Lanes& x, Lanes& y) {
   y = xsimd::batch_cast<std::int32_t>(xsimd::floor(FloatLanes(r.origin_y) + t * FloatLanes(r.dir_y) + half));
 }
 
-// The walks' copy of the bits, in tiles: a word of 32 holds 8 x 4 pixels and
-// a cache line 4 x 4 words, a block of 32 x 16 pixels. A segment at any angle
-// then meets a new cache line every 16 to 32 steps, where in raster order a
-// steep one meets one nearly every step (the raster bits of a 1280x720 map
-// are 115 KB: the gathers went to L2).
+// The walks' copy of the bits, in tiles of 16 x 16 pixels (8 words of 32,
+// two rows a word), with a margin of one tile around the image. A lane group
+// of up to 16 steps moves at most 16 pixels along each axis, so its pixels
+// lie in 2 x 2 tiles: two rows of two neighbouring tiles, 16 words each, that
+// AVX-512 loads as two vectors and picks from with one permute, where a
+// gather (about ten cycles whatever its lanes) cost half the walk. Other
+// instruction sets gather from the same tiles.
 struct TileLayout {
-  std::int32_t blocks_per_row;
-  explicit TileLayout(int W) : blocks_per_row((W + 31) / 32) {}
-  std::size_t words(int H) const { return static_cast<std::size_t>(blocks_per_row) * ((H + 15) / 16) * 16; }
+  static constexpr int kSide = 16, kWords = kSide * kSide / 32;
+  static_assert(kLanes <= kSide, "a lane group's steps stay within two tiles along each axis");
+  std::int32_t columns, rows;  // tiles, the margin included
+  TileLayout(int W, int H) : columns((W + kSide - 1) / kSide + 2), rows((H + kSide - 1) / kSide + 2) {}
+  std::size_t words() const { return static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows) * kWords; }
+  // The first word of tile (tx, ty), -1 <= tx, ty (the margin).
   template <class Int>
-  Int word(const Int& x, const Int& y) const {
-    return (((y >> 4) * Int(blocks_per_row) + (x >> 5)) << 4) + (((y >> 2) & Int(3)) << 2) + ((x >> 3) & Int(3));
+  Int tile(const Int& tx, const Int& ty) const {
+    return ((ty + Int(1)) * Int(columns) + tx + Int(1)) * Int(kWords);
+  }
+  template <class Int>
+  Int word_in_tile(const Int& y) const {
+    return (y & Int(kSide - 1)) >> 1;
   }
   template <class Int>
   Int bit(const Int& x, const Int& y) const {
-    return ((y & Int(3)) << 3) + (x & Int(7));
+    return ((y & Int(1)) << 4) + (x & Int(kSide - 1));
+  }
+  template <class Int>
+  Int word(const Int& x, const Int& y) const {
+    return tile(x >> 4, y >> 4) + word_in_tile(y);
   }
 };
+
+// The tile words of a lane group's pixels (any word where `visit` is false).
+// Steps go right when `right`, down when `down`.
+Lanes group_words(const TileLayout& tiles, const std::uint32_t* words, const Lanes& x, const Lanes& y,
+                  const xsimd::batch_bool<std::int32_t>& visit, bool right, bool down) {
+#if XSIMD_WITH_AVX512F
+  // The 2 x 2 tiles from the first step's on; where that is clamped into the
+  // margin, every step is outside the image along that axis.
+  const std::int32_t tx0 = std::clamp((x.get(0) >> 4) - (right ? 0 : 1), -1, tiles.columns - 3),
+                     ty0 = std::clamp((y.get(0) >> 4) - (down ? 0 : 1), -1, tiles.rows - 3);
+  const std::uint32_t* top = words + tiles.tile(tx0, ty0);
+  const __m512i upper = _mm512_loadu_si512(top), lower = _mm512_loadu_si512(top + tiles.columns * TileLayout::kWords);
+  const Lanes pick = (((y >> 4) - Lanes(ty0)) << 4) + (((x >> 4) - Lanes(tx0)) << 3) + tiles.word_in_tile(y);
+  (void)visit;
+  return _mm512_permutex2var_epi32(upper, pick & Lanes(31), lower);
+#else
+  (void)right, (void)down;
+  return simd::gather(reinterpret_cast<const std::int32_t*>(words), xsimd::select(visit, tiles.word(x, y), Lanes(0)));
+#endif
+}
 
 // One bit a pixel where the map has an edge, and before each word of 32 the
 // number of edges in the words before it. With the edges in raster order
@@ -55,9 +88,9 @@ struct TileLayout {
 bool mark_edges(const EdgeMap& map, SearchWorkspace& ws) {
   const int W = map.mask.cols;
   const std::size_t words = static_cast<std::size_t>(W) * static_cast<std::size_t>(map.mask.rows) / 32 + 1;
-  const TileLayout tiles(W);
+  const TileLayout tiles(W, map.mask.rows);
   ws.edge_bits.assign(words, 0u);
-  ws.tile_bits.assign(tiles.words(map.mask.rows), 0u);
+  ws.tile_bits.assign(tiles.words(), 0u);
   ws.edges_before.resize(words);
   bool raster_order = true;
   std::size_t last = 0;
@@ -102,8 +135,9 @@ struct Targets {
 // pixels found appended without a branch; then the candidates go into `c` as
 // the edges' indices.
 void walk(const SearchRequest& r, int W, int H, const Targets& targets, std::size_t i, SearchCandidates& c) {
-  const auto* words = reinterpret_cast<const std::int32_t*>(targets.ws.tile_bits.data());
-  const TileLayout tiles(W);
+  const std::uint32_t* words = targets.ws.tile_bits.data();
+  const TileLayout tiles(W, H);
+  const bool right = r.dir_x >= 0, down = r.dir_y >= 0;
   const int steps_total = steps_of(r);
   // The pixels of the lane group before; none before step 0 (INT_MIN: a cast's
   // out-of-range value, never inside the image).
@@ -123,7 +157,7 @@ void walk(const SearchRequest& r, int W, int H, const Targets& targets, std::siz
     const auto repeat = (x == shift_in(x, px)) && (y == shift_in(y, py));
     px = x, py = y;
     const auto visit = inside && !repeat;
-    const Lanes word = simd::gather(words, xsimd::select(visit, tiles.word(x, y), Lanes(0)));
+    const Lanes word = group_words(tiles, words, x, y, visit, right, down);
     const unsigned bits = lane_bits(visit && ((word >> tiles.bit(x, y)) & Lanes(1)) != Lanes(0));
     n += static_cast<std::size_t>(append_lanes(found + n, y * Lanes(W) + x, bits));
   }
