@@ -66,19 +66,21 @@ struct TileLayout {
 Lanes group_words(const TileLayout& tiles, const std::uint32_t* words, const Lanes& x, const Lanes& y,
                   const xsimd::batch_bool<std::int32_t>& visit, bool right, bool down) {
 #if XSIMD_WITH_AVX512F
-  // The 2 x 2 tiles from the first step's on; where that is clamped into the
-  // margin, every step is outside the image along that axis.
+  // The 2 x 2 tiles from the first step's on (clamped into the margin: then
+  // every step is outside the image along that axis). Far along a line, where
+  // floats are over a pixel apart, steps can leave them: those groups gather.
   const std::int32_t tx0 = std::clamp((x.get(0) >> 4) - (right ? 0 : 1), -1, tiles.columns - 3),
                      ty0 = std::clamp((y.get(0) >> 4) - (down ? 0 : 1), -1, tiles.rows - 3);
-  const std::uint32_t* top = words + tiles.tile(tx0, ty0);
-  const __m512i upper = _mm512_loadu_si512(top), lower = _mm512_loadu_si512(top + tiles.columns * TileLayout::kWords);
-  const Lanes pick = (((y >> 4) - Lanes(ty0)) << 4) + (((x >> 4) - Lanes(tx0)) << 3) + tiles.word_in_tile(y);
-  (void)visit;
-  return _mm512_permutex2var_epi32(upper, pick & Lanes(31), lower);
+  const Lanes dx = (x >> 4) - Lanes(tx0), dy = (y >> 4) - Lanes(ty0);
+  if (!xsimd::any(visit && ((dx | dy) & Lanes(~1)) != Lanes(0))) {
+    const std::uint32_t* top = words + tiles.tile(tx0, ty0);
+    const __m512i upper = _mm512_loadu_si512(top), lower = _mm512_loadu_si512(top + tiles.columns * TileLayout::kWords);
+    return _mm512_permutex2var_epi32(upper, (dy << 4) + (dx << 3) + tiles.word_in_tile(y), lower);
+  }
 #else
   (void)right, (void)down;
-  return simd::gather(reinterpret_cast<const std::int32_t*>(words), xsimd::select(visit, tiles.word(x, y), Lanes(0)));
 #endif
+  return simd::gather(reinterpret_cast<const std::int32_t*>(words), xsimd::select(visit, tiles.word(x, y), Lanes(0)));
 }
 
 // One bit a pixel where the map has an edge, and before each word of 32 the

@@ -80,8 +80,8 @@ inline EdgeParams with_thresholds(double high, double low) {
 
 // Requests from the target's own edges, moved and turned a little, along rows
 // (stereo: exactly, either way, and nearly) and at every angle (epipolar),
-// some partly off the image; then a row far along its line, where float steps
-// skip pixels (a backend that assumes one pixel a step gets it wrong), an
+// some partly off the image; then rows and lines far along them, where float
+// steps skip pixels (a backend that assumes one pixel a step gets it wrong), an
 // empty and a reversed segment.
 inline std::vector<SearchRequest> random_requests(const EdgeMap& target, int n, std::mt19937& rng) {
   std::uniform_real_distribution<float> u(-1, 1);
@@ -103,6 +103,15 @@ inline std::vector<SearchRequest> random_requests(const EdgeMap& target, int n, 
   far.dir_x = -1, far.dir_y = 0, far.origin_x = 2e7f + static_cast<float>(e.x), far.origin_y = e.sy;
   far.t_min = 2e7f - 40, far.t_max = 2e7f + 40, far.gx = e.gx, far.gy = e.gy;
   requests.push_back(far);
+  for (int k = 0; k < 40; ++k) {  // farther, at every angle: floats 8 or 32 apart, steps up to 16 or 64 pixels
+    const EdgePixel& through = target.edges[rng() % target.edges.size()];
+    const float angle = 3.14159265f * u(rng), along = k % 2 ? 1e8f : 4e8f;
+    SearchRequest q = far;
+    q.dir_x = std::cos(angle), q.dir_y = std::sin(angle);
+    q.origin_x = through.sx - along * q.dir_x, q.origin_y = through.sy - along * q.dir_y;
+    q.t_min = along - 400, q.t_max = along + 400, q.gx = through.gx, q.gy = through.gy;
+    requests.push_back(q);
+  }
   requests.push_back(SearchRequest{});
   SearchRequest reversed;
   reversed.t_min = 5, reversed.t_max = 2;
