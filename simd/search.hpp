@@ -31,7 +31,7 @@ struct SearchCandidates {
 struct SearchWorkspace {
   std::vector<std::uint32_t> edge_bits;    // the target map's edges, a bit a pixel, raster order
   std::vector<std::int32_t> edges_before;  // per word of edge_bits: the edges in the words before it
-  std::vector<std::uint32_t> tile_bits;     // the same bits in tiles (simd/search.cpp's TileLayout): what the walks test
+  std::vector<std::uint32_t> tile_bits;    // the same bits in tiles (simd/search.cpp's TileLayout): what the walks test
   PerThreadVector<SearchCandidates> candidates;
 };
 
