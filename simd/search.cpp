@@ -146,7 +146,8 @@ void walk(const SearchRequest& r, int W, int H, const Targets& targets, std::siz
   constexpr std::int32_t kSign = std::numeric_limits<std::int32_t>::min();
   const Lanes sign(kSign), W_biased(W ^ kSign), H_biased(H ^ kSign);
   Lanes px = sign, py = sign;
-  std::int32_t* found = c.edge.data() + c.count;  // the pixels found, then their edges (room: SearchCandidates::reset)
+  // The pixels found, each replaced by its edge after the walk (room: SearchCandidates::reset).
+  std::int32_t* found = c.edge.data() + c.count;
   std::size_t n = 0;
   for (int k0 = 0; k0 < steps_total; k0 += kLanes) {
     // Step k visits p(t_min + k); it is skipped outside the image or on the pixel of step k - 1.
@@ -163,8 +164,7 @@ void walk(const SearchRequest& r, int W, int H, const Targets& targets, std::siz
     const unsigned bits = lane_bits(visit && ((word >> tiles.bit(x, y)) & Lanes(1)) != Lanes(0));
     n += static_cast<std::size_t>(append_lanes(found + n, y * Lanes(W) + x, bits));
   }
-  for (std::size_t j = 0; j < n; ++j) found[j] = targets.edge_at(found[j]);
-  for (std::size_t j = 0; j < n; ++j) targets.add(found[j], static_cast<std::int32_t>(i), c);
+  for (std::size_t j = 0; j < n; ++j) targets.add(targets.edge_at(found[j]), static_cast<std::int32_t>(i), c);
 }
 
 // A stereo request (along a row, one pixel a step): when its steps' pixels
