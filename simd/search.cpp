@@ -34,10 +34,10 @@ void pixel_at(const SearchRequest& r, FloatLanes t, Lanes& x, Lanes& y) {
 // of up to 16 steps moves at most 16 pixels along each axis, so its pixels
 // lie in 2 x 2 tiles: two rows of two neighbouring tiles, 16 words each, that
 // AVX-512 loads as two vectors and picks from with one permute, where a
-// gather (about ten cycles whatever its lanes) cost half the walk. Other
-// instruction sets gather from the same tiles.
+// gather (about 5 ns on this machine, whatever its lanes) cost half the walk.
+// Other instruction sets gather from the same tiles.
 struct TileLayout {
-  static constexpr int kSide = 16, kWords = kSide * kSide / 32;
+  static constexpr int kShift = 4, kSide = 1 << kShift, kWords = kSide * kSide / 32;
   static_assert(kLanes <= kSide, "a lane group's steps stay within two tiles along each axis");
   std::int32_t columns, rows;  // tiles, the margin included
   TileLayout(int W, int H) : columns((W + kSide - 1) / kSide + 2), rows((H + kSide - 1) / kSide + 2) {}
@@ -47,17 +47,22 @@ struct TileLayout {
   Int tile(const Int& tx, const Int& ty) const {
     return ((ty + Int(1)) * Int(columns) + tx + Int(1)) * Int(kWords);
   }
+  // The tile of a column or row.
+  template <class Int>
+  static Int of(const Int& v) {
+    return v >> kShift;
+  }
   template <class Int>
   Int word_in_tile(const Int& y) const {
     return (y & Int(kSide - 1)) >> 1;
   }
   template <class Int>
   Int bit(const Int& x, const Int& y) const {
-    return ((y & Int(1)) << 4) + (x & Int(kSide - 1));
+    return (y & Int(1)) * Int(kSide) + (x & Int(kSide - 1));
   }
   template <class Int>
   Int word(const Int& x, const Int& y) const {
-    return tile(x >> 4, y >> 4) + word_in_tile(y);
+    return tile(of(x), of(y)) + word_in_tile(y);
   }
 };
 
@@ -69,13 +74,15 @@ Lanes group_words(const TileLayout& tiles, const std::uint32_t* words, const Lan
   // The 2 x 2 tiles from the first step's on (clamped into the margin: then
   // every step is outside the image along that axis). Far along a line, where
   // floats are over a pixel apart, steps can leave them: those groups gather.
-  const std::int32_t tx0 = std::clamp((x.get(0) >> 4) - (right ? 0 : 1), -1, tiles.columns - 3),
-                     ty0 = std::clamp((y.get(0) >> 4) - (down ? 0 : 1), -1, tiles.rows - 3);
-  const Lanes dx = (x >> 4) - Lanes(tx0), dy = (y >> 4) - Lanes(ty0);
+  const std::int32_t tx0 = std::clamp(TileLayout::of(x.get(0)) - (right ? 0 : 1), -1, tiles.columns - 3),
+                     ty0 = std::clamp(TileLayout::of(y.get(0)) - (down ? 0 : 1), -1, tiles.rows - 3);
+  const Lanes dx = TileLayout::of(x) - Lanes(tx0), dy = TileLayout::of(y) - Lanes(ty0);
   if (!xsimd::any(visit && ((dx | dy) & Lanes(~1)) != Lanes(0))) {
     const std::uint32_t* top = words + tiles.tile(tx0, ty0);
     const __m512i upper = _mm512_loadu_si512(top), lower = _mm512_loadu_si512(top + tiles.columns * TileLayout::kWords);
-    return _mm512_permutex2var_epi32(upper, (dy << 4) + (dx << 3) + tiles.word_in_tile(y), lower);
+    // Words 0-15 the upper vector's (two tiles of 8), 16-31 the lower's.
+    const Lanes pick = dy * Lanes(2 * TileLayout::kWords) + dx * Lanes(TileLayout::kWords) + tiles.word_in_tile(y);
+    return _mm512_permutex2var_epi32(upper, pick, lower);
   }
 #else
   (void)right, (void)down;
