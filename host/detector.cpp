@@ -299,7 +299,10 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
       propagate_depths = true;
     } else {
       TrackerParams params = config_.tracker;
-      if (config_.mode == Mode::mono) params.effective_edges = config_.mono_effective_edges;
+      if (config_.mode == Mode::mono) {
+        params.effective_edges = config_.mono_effective_edges;
+        params.prior_translation_sigma = params.prior_along_track_sigma = config_.mono_translation_sigma;
+      }
       const TrackResult tr = track(tracked, left_edges_, field_, geometry_, prior, params, glue_threads_);
       r.tracking_lost = tr.lost;
       // Lost: stereo starts the map afresh rather than carry depths with a wrong

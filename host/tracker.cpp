@@ -75,9 +75,39 @@ void add_edges(const TrackedEdge* begin, const TrackedEdge* end, const EdgeMap& 
     n.H += w * J.transpose() * J;
     n.b += w * J.transpose() * r;
     n.cost += noise * huber_cost(r);
+    if (p.depth_noise_correction) {
+      // The corrected score: r^2 less its expected part from the depth's
+      // noise, s^2, with s = n Jp t sigma / rho the reprojection's spread (Jp
+      // m is -rho Jp t, since Jp X = 0). Relative sigmas are capped at 0.5:
+      // the first-order s is no longer the spread beyond, and the term must
+      // not outweigh the edge's own.
+      const double k = std::min(std::sqrt(e.depth.variance) / e.depth.rho, 0.5);
+      const Eigen::Vector3d t = T.translation();
+      const double s = k * normal.dot(Jp * t);
+      Eigen::Matrix<double, 3, 6> Jt;  // of t under the left perturbation (dw, dv)
+      Jt << -skew(t), Eigen::Matrix3d::Identity();
+      const Eigen::Matrix<double, 1, 6> Js = k * normal.transpose() * Jp * Jt;
+      n.H -= w * Js.transpose() * Js;
+      n.b -= w * Js.transpose() * s;
+      n.cost -= 0.5 * noise * s * s;
+    }
     ++n.matches;
     n.sum_sq += r * r;
   }
+}
+
+// The information (inverse covariance) of the prior's translation in the
+// camera frame: odometry's along its step and across it.
+Eigen::Matrix3d translation_information(const MotionPrior& prior, const TrackerParams& p) {
+  const auto info = [](double sigma) { return 1.0 / (sigma * sigma); };
+  if (prior.source != MotionPrior::Source::odometry)
+    return info(p.guess_translation_sigma) * Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d L = info(p.prior_translation_sigma) * Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d step = prior.T_new_current.translation();
+  // Standing still (under 0.1 mm) has no direction of travel.
+  if (step.norm() < 1e-4) return L;
+  const Eigen::Vector3d along = step.normalized();
+  return L + (info(p.prior_along_track_sigma) - info(p.prior_translation_sigma)) * along * along.transpose();
 }
 
 // The normal equations at pose T. The edges are split into a fixed number of
@@ -109,19 +139,19 @@ Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges
   const double sw = prior.source == Source::constant_velocity ? p.guess_rotation_sigma
                     : prior.rotation_sigma > 0                  ? prior.rotation_sigma
                                                                 : p.prior_rotation_sigma;
-  const double sv = prior.source == Source::odometry ? p.prior_translation_sigma : p.guess_translation_sigma;
-  const double lw = 1.0 / (sw * sw), lv = 1.0 / (sv * sv);
+  const double lw = 1.0 / (sw * sw);
   Eigen::Matrix<double, 6, 6> Jprior = Mat6::Zero();
   Jprior.topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity();
   Jprior.bottomLeftCorner<3, 3>() = -skew(T.translation());
   Jprior.bottomRightCorner<3, 3>() = Eigen::Matrix3d::Identity();
   Vec6 rp;
   rp << rw, rv;
-  Vec6 lambda;
-  lambda << lw, lw, lw, lv, lv, lv;
-  n.H += Jprior.transpose() * lambda.asDiagonal() * Jprior;
-  n.b += Jprior.transpose() * lambda.asDiagonal() * rp;
-  n.cost += 0.5 * rp.dot(lambda.asDiagonal() * rp);
+  Mat6 lambda = Mat6::Zero();
+  lambda.topLeftCorner<3, 3>() = lw * Eigen::Matrix3d::Identity();
+  lambda.bottomRightCorner<3, 3>() = translation_information(prior, p);
+  n.H += Jprior.transpose() * lambda * Jprior;
+  n.b += Jprior.transpose() * lambda * rp;
+  n.cost += 0.5 * rp.dot(lambda * rp);
   return n;
 }
 

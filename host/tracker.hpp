@@ -49,7 +49,21 @@ struct TrackerParams {
   // bias instability is 1e-4 to 1e-3 rad/s over minutes. It keeps the
   // estimate following rather than frozen.
   double gyro_bias_walk = 0.0005;
-  double prior_translation_sigma = 0.002; // m: a measured translation (odometry)
+  // Noise of odometry's translation over a frame. Wheels measure the step's
+  // length worst (their radius, slip: a scale error of a few % that lasts the
+  // run), so along the step it is left loose for the edges to measure
+  // (RESULTS.md, motion against the ground truth: the wheels' scale error was
+  // stereo's end drift). Across the step it stays at 2 mm: loosened, the
+  // vertical trades with the pitch and a gyro's bias is learnt worse
+  // (Detector.LearnsTheGyroBiasAndTracksTheTrueRotation).
+  double prior_translation_sigma = 0.002;  // m: across the step
+  double prior_along_track_sigma = 0.01;   // m: along odometry's own step
+  // 1: take the depths' noise out of the edge term's translation. Matched
+  // against noisy inverse depths, plain least squares shortens the
+  // translation by about var(rho) / rho^2 (regression dilution: 4 % at a
+  // 20 % depth error); the corrected score subtracts each edge's expected
+  // share of it. 0: plain least squares.
+  int depth_noise_correction = 1;
   double guess_rotation_sigma = 0.02;     // rad: a constant-velocity rotation
   double guess_translation_sigma = 0.02;  // m: a constant-velocity translation
   // Neighbouring edges' errors are not independent (one blur, one texture):

@@ -4,6 +4,8 @@
 #include "fixtures.hpp"
 
 #include <omp.h>
+#include <algorithm>
+#include <iostream>
 #include <random>
 
 #include "host/backend.hpp"
@@ -69,7 +71,7 @@ TrackResult track_from(const Synthetic& s, const Eigen::Isometry3d& prior_motion
   prior.source = MotionPrior::Source::odometry;
   prior.T_new_current = prior_motion;
   TrackerParams p;
-  if (prior_sigma > 0) p.prior_rotation_sigma = p.prior_translation_sigma = prior_sigma;
+  if (prior_sigma > 0) p.prior_rotation_sigma = p.prior_translation_sigma = p.prior_along_track_sigma = prior_sigma;
   return track(s.current, s.next, s.field, geometry(), prior, p);
 }
 
@@ -119,7 +121,7 @@ TEST(Tracker, StrongPriorsHoldThePoseAtThePrior) {
   prior.source = MotionPrior::Source::odometry;
   prior.T_new_current = motion(0.02, 0.0, 0.5, 0.0);
   TrackerParams p;
-  p.prior_translation_sigma = 1e-5;  // the rotation's prior stays at its default
+  p.prior_translation_sigma = p.prior_along_track_sigma = 1e-5;  // the rotation's prior stays at its default
   const TrackResult r = track(s.current, s.next, s.field, geometry(), prior, p);
   EXPECT_NEAR(r.T_new_current.translation().z(), -0.02, 5e-4) << "lambda_v large: v stays at v0";
   // The same numbers as a constant-velocity guess: its own, weaker noise applies.
@@ -128,12 +130,61 @@ TEST(Tracker, StrongPriorsHoldThePoseAtThePrior) {
   EXPECT_NEAR(guessed.T_new_current.translation().z(), -0.03, 2e-3) << "a guess gives way to the edges";
   // Edge information capped at one independent match: a measured prior of 2 mm wins.
   prior.source = MotionPrior::Source::odometry;
-  p.prior_translation_sigma = 0.002;
+  p.prior_translation_sigma = p.prior_along_track_sigma = 0.002;
   p.effective_edges = 1;
   EXPECT_NEAR(track(s.current, s.next, s.field, geometry(), prior, p).T_new_current.translation().z(), -0.02, 2e-3);
   p.effective_edges = 0;
   EXPECT_NEAR(track(s.current, s.next, s.field, geometry(), prior, p).T_new_current.translation().z(), -0.03, 2e-3)
       << "900 independent edges outweigh it";
+}
+
+TEST(Tracker, OdometryGivesWayAlongItsStepNotSideways) {
+  // The wheels' step 10 % short and 3 mm to the side of the truth; the rotation right (a gyro's).
+  const Eigen::Isometry3d truth = motion(0.03, 0.003, 0.3, 0.0);
+  const Synthetic s = make_scene(truth, 900, 5);
+  MotionPrior prior;
+  prior.source = MotionPrior::Source::odometry;
+  prior.T_new_current = motion(0.027, 0.0, 0.3, 0.0);
+  const Eigen::Vector3d t =
+      track(s.current, s.next, s.field, geometry(), prior, TrackerParams{}).T_new_current.translation();
+  const double forward_kept =
+      (t.z() - truth.translation().z()) / (prior.T_new_current.translation().z() - truth.translation().z());
+  const double sideways_kept =
+      (t.x() - truth.translation().x()) / (prior.T_new_current.translation().x() - truth.translation().x());
+  // Measured: 0.03 and 0.51 of the prior's error kept (0.02 and 0.04 with the prior as loose across).
+  EXPECT_LT(std::abs(forward_kept), 0.1) << "along the step the edges decide";
+  EXPECT_GT(sideways_kept, 0.3) << "sideways the odometry holds";
+}
+
+TEST(Tracker, NoisyDepthsDoNotShortenTheStep) {
+  const Eigen::Isometry3d truth = motion(0.03, 0.0, 0.0, 0.0);
+  Synthetic s = make_scene(truth, 1500, 6);
+  // Each depth 25 % off at random, and its variance says so.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n01;
+  for (TrackedEdge& e : s.current) {
+    const double sigma = 0.25 * e.depth.rho;
+    e.depth = {e.depth.rho + sigma * n01(rng), sigma * sigma};
+  }
+  s.current.erase(
+      std::remove_if(s.current.begin(), s.current.end(), [](const TrackedEdge& e) { return !(e.depth.rho > 0.05); }),
+      s.current.end());
+  MotionPrior prior;
+  prior.source = MotionPrior::Source::constant_velocity;  // weak: the edges decide
+  prior.T_new_current = motion(0.025, 0.0, 0.0, 0.0);
+  TrackerParams p;
+  p.effective_edges = 0;
+  const auto forward = [&](int correction) {
+    p.depth_noise_correction = correction;
+    return -track(s.current, s.next, s.field, geometry(), prior, p).T_new_current.translation().z() / 0.03;
+  };
+  const double plain = forward(0), corrected = forward(1);
+  std::cout << "forward step over the truth: plain " << plain << ", corrected " << corrected << "\n";
+  // Measured: 0.932 and 0.984. What is left is of second order (the noise's
+  // own weight, 1 / rho's curvature).
+  EXPECT_LT(plain, 0.96) << "regression dilution: var(rho) / rho^2 is 6 %";
+  EXPECT_LT(1 - corrected, (1 - plain) / 3) << "the correction takes out most of it";
+  EXPECT_GT(corrected, 0.975);
 }
 
 TEST(Tracker, TooFewMatchesIsLost) {

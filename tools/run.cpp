@@ -93,7 +93,9 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(seq.frame_count()));
   }
   const double n = std::max(1, written);
-  const double end_drift = (chained.inverse().translation() - chained_truth.inverse().translation()).norm();
+  // In the first frame's camera axes (x right, y down, z forward): whether it is along the track or across it.
+  const Eigen::Vector3d end_error = chained.inverse().translation() - chained_truth.inverse().translation();
+  const double end_drift = end_error.norm();
   writer.write_summary({
       {"method", "thinobs"},
       {"mode", opt.config.mode == Mode::stereo ? "stereo" : "mono"},
@@ -118,6 +120,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
                               {"travelled_m", travelled},
                               {"step_translation_error_share", step_error / travelled},
                               {"end_drift_m", end_drift},
+                              {"end_error_xyz_m", {end_error.x(), end_error.y(), end_error.z()}},
                               {"end_drift_share", end_drift / travelled}}
              : nlohmann::json(nullptr)},
       {"volume", volume_json(opt.config.volume, volume_source)},
