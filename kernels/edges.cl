@@ -287,8 +287,28 @@ static inline int edges_before_row(__global const int* row_edges, int y) {
   return n;
 }
 
-// The edge list and the index map, one work-item a row: the subpixel crossing
+// One edge of the list at (x, y), number n: the subpixel crossing
 // (host/stage_formulas.h) and the finer blur's gradient in grey levels / px.
+static inline void list_edge(__global const ushort* b0, __global const ushort* b1, int W, int row, int up, int down,
+                             int x, int y, float gradient_scale, int n, __global int* index,
+                             __global EdgePixel* edges) {
+  const int left = row + clamp_index(x - 1, W), right = row + clamp_index(x + 1, W);
+  EdgePixel e;
+  e.x = x;
+  e.y = y;
+  float dx, dy;
+  subpixel_offset(dog_at(b0, b1, row + x), dog_at(b0, b1, left), dog_at(b0, b1, right), dog_at(b0, b1, up + x),
+                  dog_at(b0, b1, down + x), &dx, &dy);
+  e.sx = (float)x + dx;
+  e.sy = (float)y + dy;
+  e.gx = (float)((int)b0[right] - (int)b0[left]) / gradient_scale;
+  e.gy = (float)((int)b0[down + x] - (int)b0[up + x]) / gradient_scale;
+  e.magnitude = sqrt(e.gx * e.gx + e.gy * e.gy);
+  index[row + x] = n;
+  edges[n] = e;
+}
+
+// The edge list and the index map, one work-item a row.
 // The last row writes totals: [0] edges, [1] strong ones.
 __kernel void list_edges(__global const uchar* mask, __global const ushort* b0, __global const ushort* b1, int W,
                          int H, __global const int* row_edges, __global const int* row_strong, float gradient_scale,
@@ -303,35 +323,34 @@ __kernel void list_edges(__global const uchar* mask, __global const ushort* b0, 
     totals[1] = strong;
   }
   const int up = clamp_index(y - 1, H) * W, down = clamp_index(y + 1, H) * W, row = y * W;
-  for (int x = 0; x < W; ++x) {
+  int x = 0;
 #if PIXELS_PER_ITEM > 1
-    // A vector of the row at a time while it holds no edge (most of a row).
-    if (x + PIXELS_PER_ITEM <= W && !any(convert_intV(vloadV(0, mask + row + x)) != 0)) {
-      STORE_V(intV, (intV)(-1), index, row + x);
-      x += PIXELS_PER_ITEM - 1;
-      continue;
+  // A vector of the row at a time: its edges taken by their bits, lowest
+  // first, without a branch a pixel (edges lie at random along a row).
+  for (; x + PIXELS_PER_ITEM <= W; x += PIXELS_PER_ITEM) {
+    STORE_V(intV, (intV)(-1), index, row + x);
+    const intV on = convert_intV(vloadV(0, mask + row + x)) != 0;
+    if (!any(on)) continue;
+    uint bits = 0;
+    for (int k = 0; k < PIXELS_PER_ITEM; ++k) bits |= (uint)(mask[row + x + k] != 0) << k;
+    while (bits) {
+      const int k = 31 - (int)clz(bits & (0u - bits));
+      bits &= bits - 1;
+      list_edge(b0, b1, W, row, up, down, x + k, y, gradient_scale, n, index, edges);
+      ++n;
     }
+  }
 #endif
+  for (; x < W; ++x) {
     if (!mask[row + x]) {
       index[row + x] = -1;
       continue;
     }
-    const int left = row + clamp_index(x - 1, W), right = row + clamp_index(x + 1, W);
-    EdgePixel e;
-    e.x = x;
-    e.y = y;
-    float dx, dy;
-    subpixel_offset(dog_at(b0, b1, row + x), dog_at(b0, b1, left), dog_at(b0, b1, right), dog_at(b0, b1, up + x),
-                    dog_at(b0, b1, down + x), &dx, &dy);
-    e.sx = (float)x + dx;
-    e.sy = (float)y + dy;
-    e.gx = (float)((int)b0[right] - (int)b0[left]) / gradient_scale;
-    e.gy = (float)((int)b0[down + x] - (int)b0[up + x]) / gradient_scale;
-    e.magnitude = sqrt(e.gx * e.gx + e.gy * e.gy);
-    index[row + x] = n;
-    edges[n++] = e;
+    list_edge(b0, b1, W, row, up, down, x, y, gradient_scale, n, index, edges);
+    ++n;
   }
 }
+
 
 // The map as one bit a pixel (rows of (W + 31) / 32 words) and, before each
 // word, the edges before it in raster order, one work-item a row: what the
