@@ -13,6 +13,7 @@
 #include <cstring>
 #include <cstddef>
 #include <cstdlib>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -66,7 +67,9 @@ class OpenClBackend final : public Backend {
         edge_bits_(p.program, "edge_bits"),
         distance_columns_(p.program, "distance_columns"),
         distance_rows_(p.program, "distance_rows"),
-        search_(p.program, "search_segments") {}
+        search_(p.program, "search_segments"),
+        blur_strips_(p.pixels_per_item > 1 ? std::optional<Kernel>(std::in_place, p.program, "blur_strips")
+                                           : std::nullopt) {}
 
   const std::vector<DeviceTime>& device_times() const { return times_; }
 
@@ -309,6 +312,12 @@ class OpenClBackend final : public Backend {
       }
     const int r0 = static_cast<int>(plan.taps0.size()) / 2, r1 = static_cast<int>(plan.taps1.size()) / 2;
     const std::size_t pixels = static_cast<std::size_t>(W) * H;
+    if (blur_strips_ && std::max(r0, r1) <= opencl::Program::kMaxBlurRadius) {
+      const int strips = (W + p_.pixels_per_item - 1) / p_.pixels_per_item;
+      run_walks(*blur_strips_, strips, grey_(), W, H, taps0_.first(), r0, taps1_.first(), r1,
+                b0_.at_least(c, pixels * 2), b1_.at_least(c, pixels * 2));
+      return;
+    }
     run_2d(blur_rows_, W, H, grey_(), W, H, taps0_.first(), r0, taps1_.first(), r1, rows_[0].at_least(c, pixels * 2),
            rows_[1].at_least(c, pixels * 2));
     run_2d(blur_columns_, W, H, rows_[0](), rows_[1](), W, H, taps0_.first(), r0, taps1_.first(), r1,
@@ -373,6 +382,7 @@ class OpenClBackend final : public Backend {
   std::vector<DeviceTime> times_;
   Kernel blur_rows_, blur_columns_, classify_, hysteresis_, count_rows_, list_edges_, edge_bits_, distance_columns_,
       distance_rows_, search_;
+  std::optional<Kernel> blur_strips_;  // the CPU shape's one-pass blur (pixels_per_item > 1)
   Buffer grey_, rows_[2], b0_, b1_, level_, mask_scratch_, dirty_[2], changed_, row_edges_, row_strong_, totals_,
       edge_scratch_, col_sq_, col_row_, col_edge_, squared_, nearest_, requests_, results_;
   // Enough for the detector's maps: the last frames' left views as far back

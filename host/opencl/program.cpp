@@ -37,6 +37,7 @@ void choose_launch_shapes(Program& p, bool cpu) {
 std::string options_for(const Program& p) {
   std::string o = "-cl-std=CL1.2 -DBLUR_SHIFT=" + std::to_string(2 * EdgePlan::kTapBits - EdgePlan::kBlurBits) +
                   " -DPIXELS_PER_ITEM=" + std::to_string(p.pixels_per_item) +
+                  " -DMAX_BLUR_RADIUS=" + std::to_string(Program::kMaxBlurRadius) +
                   " -DHYSTERESIS_SERIAL=" + std::to_string(p.serial_hysteresis ? 1 : 0) +
                   " -DTILE_W=" + std::to_string(p.tile_w) + " -DTILE_H=" + std::to_string(p.tile_h);
   // Division and square root as the host rounds them: the same bits as ref/.

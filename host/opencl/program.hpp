@@ -33,6 +33,9 @@ struct Program {
   // 1 on a CPU (a work-group a walk: the cores share them out, and no lanes
   // run across walks of different lengths), 64 on a GPU (or what it allows).
   std::size_t local_walk = 1;
+  // Both blurs in one pass down strips of pixels_per_item columns (a CPU's
+  // shape) while the Gaussians' radii fit this: edges.cl's ring of rows.
+  static constexpr int kMaxBlurRadius = 8;
 };
 
 // Builds OpenCL C for a device; throws std::runtime_error with the device's
