@@ -121,6 +121,30 @@ TEST(OpenCl, TheKernelsShapedForAGpuEqualTheReferenceToo) {
     }
 }
 
+TEST(OpenCl, WideGaussiansEqualTheReferenceInBothBlurs) {
+  // The CPU shape blurs in one pass while both radii fit its ring
+  // (opencl::Program::kMaxBlurRadius), in two beyond: sigma0 2.1 gives radii
+  // 7 and 8 (the ring full, though a radius of 8 is 3 sigma or more, where
+  // the outermost tap rounds to 0), 3.0 gives 9 and 12 (the two passes).
+  const auto ref = make_backend("ref"), cpu = make_opencl_backend("", opencl::KernelShape::cpu);
+  for (const double sigma0 : {2.1, 3.0})
+    for (const cv::Mat1b& img : test_images()) {
+      EdgeParams p;
+      p.sigma0 = sigma0;
+      const EdgePlan plan = edge_plan(p);
+      const int radius0 = static_cast<int>(plan.taps0.size()) / 2, radius1 = static_cast<int>(plan.taps1.size()) / 2;
+      if (sigma0 < 2.5) {
+        EXPECT_EQ(radius1, opencl::Program::kMaxBlurRadius);
+      } else {
+        EXPECT_GT(radius0, opencl::Program::kMaxBlurRadius);
+      }
+      EdgeMap a, b;
+      ref->edges(img, plan, a);
+      cpu->edges(img, plan, b);
+      expect_equal_maps(a, b, size_of(img) + " sigma0 " + std::to_string(sigma0));
+    }
+}
+
 TEST(OpenCl, MapsKeptOnTheDeviceGiveWhatTheirHostCopiesGive) {
   // Maps the backend made stay on its device (12 of them): the distance
   // transform and the searches read them there. More maps than that, and one
