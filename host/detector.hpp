@@ -53,8 +53,8 @@ struct DetectorConfig {
   double mono_track_sigma = 0.05;
   int mono_effective_edges = 10;
   // Mono: odometry's translation noise [m], along the step as across it
-  // (tracker.prior_*_sigma). It is mono's only scale: loosened along the
-  // step as stereo's is, the vague depths drag it (RESULTS.md, motion: AUCPR 0.116 -> 0.084).
+  // (tracker.prior_*_sigma). It is mono's only scale: loosened as stereo's
+  // was in a trial, the vague depths dragged it (RESULTS.md, motion: AUCPR 0.116 -> 0.084).
   double mono_translation_sigma = 0.002;
   int mono_temporal_frames = 10;         // mono: the temporal search looks this many frames back
   // Mono: labels.depth_sigma_th in mono [m]. One camera's depths err more
