@@ -120,7 +120,7 @@ __kernel void blur_strips(__global const uchar* grey, int W, int H, __constant i
     }
     ring0[ring_slot(y)] = sum0;
     ring1[ring_slot(y)] = sum1;
-    const int out = y - reach;  // its rows out + -reach are in the ring now
+    const int out = y - reach;  // the rows out - reach .. out + reach are in the ring now
     if (out < 0) continue;
     STORE_V(ushortV, ring_column_sum(ring0, out, taps0, radius0), b0, out * W + x0);
     STORE_V(ushortV, ring_column_sum(ring1, out, taps1, radius1), b1, out * W + x0);
