@@ -142,15 +142,10 @@ TEST(Tracker, OdometryGivesWayAlongItsStepNotSideways) {
   // The wheels' step 10 % short and 3 mm to the side of the truth; the rotation right (a gyro's).
   const Eigen::Isometry3d truth = motion(0.03, 0.003, 0.3, 0.0);
   const Synthetic s = make_scene(truth, 900, 5);
-  MotionPrior prior;
-  prior.source = MotionPrior::Source::odometry;
-  prior.T_new_current = motion(0.027, 0.0, 0.3, 0.0);
-  const Eigen::Vector3d t =
-      track(s.current, s.next, s.field, geometry(), prior, TrackerParams{}).T_new_current.translation();
-  const double forward_kept =
-      (t.z() - truth.translation().z()) / (prior.T_new_current.translation().z() - truth.translation().z());
-  const double sideways_kept =
-      (t.x() - truth.translation().x()) / (prior.T_new_current.translation().x() - truth.translation().x());
+  const Eigen::Isometry3d wheels = motion(0.027, 0.0, 0.3, 0.0);
+  const Eigen::Vector3d t = track_from(s, wheels).T_new_current.translation();  // the default priors
+  const double forward_kept = (t.z() - truth.translation().z()) / (wheels.translation().z() - truth.translation().z());
+  const double sideways_kept = (t.x() - truth.translation().x()) / (wheels.translation().x() - truth.translation().x());
   // Measured: 0.03 and 0.51 of the prior's error kept (0.02 and 0.04 with the prior as loose across).
   EXPECT_LT(std::abs(forward_kept), 0.1) << "along the step the edges decide";
   EXPECT_GT(sideways_kept, 0.3) << "sideways the odometry holds";
