@@ -321,8 +321,17 @@ __kernel void count_row_edges(__global const uchar* mask, __global const uchar* 
                               __global int* row_edges, __global int* row_strong) {
   const int y = get_global_id(0);
   if (y >= H) return;
-  int n = 0, strong = 0;
-  for (int x = 0; x < W; ++x) {
+  int n = 0, strong = 0, x = 0;
+#if PIXELS_PER_ITEM > 1
+  intV on_v = (intV)(0), strong_v = (intV)(0);  // lanes count -1 a hit
+  for (; x + PIXELS_PER_ITEM <= W; x += PIXELS_PER_ITEM) {
+    const intV on = convert_intV(vloadV(0, mask + y * W + x)) != 0;
+    on_v += on;
+    strong_v += on & (convert_intV(vloadV(0, level + y * W + x)) == 2);
+  }
+  for (int k = 0; k < PIXELS_PER_ITEM; ++k) n -= ((int*)&on_v)[k], strong -= ((int*)&strong_v)[k];
+#endif
+  for (; x < W; ++x) {
     const int on = mask[y * W + x] != 0;
     n += on;
     strong += on && level[y * W + x] == 2;

@@ -23,9 +23,13 @@ bool tile_fits(const DeviceInfo& d, int w, int h) {
 
 void choose_launch_shapes(Program& p, bool cpu) {
   const DeviceInfo& d = p.device;
-  // The device's own vector width, a power of two OpenCL C has vectors of.
+  // A CPU: twice the device's own int vector width (two registers a vector),
+  // at most OpenCL C's 16: a work-item's fixed costs (a row's borders, a
+  // strip's ring, PoCL's loop over work-items) then spread over more pixels.
+  // On an 8-lane AVX2 device 16 pixels took blur_strips 4.8 -> 2.8 ms and
+  // distance_rows 2.1 -> 1.3 a frame at 640x480 (docs/OPENCL.md).
   p.pixels_per_item = 1;
-  while (cpu && p.pixels_per_item < 16 && p.pixels_per_item * 2 <= d.native_int_width) p.pixels_per_item *= 2;
+  while (cpu && p.pixels_per_item < 16 && p.pixels_per_item <= d.native_int_width) p.pixels_per_item *= 2;
   // A GPU: 32 pixels of a row by 4 rows. A CPU: 8 vectors by 8 rows, so that a
   // row's few vectors are not rounded up to many idle work-items.
   p.local_x = std::min<std::size_t>(cpu ? 8 : 32, std::min(d.max_work_group, d.max_item_sizes[0]));
