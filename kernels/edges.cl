@@ -369,6 +369,29 @@ static inline void list_edge(__global const ushort* b0, __global const ushort* b
   edges[n] = e;
 }
 
+#if PIXELS_PER_ITEM > 1
+// Bit k set where lane k of a comparison's result is.
+static inline uint lane_bits(intV on) {
+  const intV v = on & ((intV)(1) << vloadV(0, kLane));
+#if PIXELS_PER_ITEM == 16
+  const int8 v8 = v.lo | v.hi;
+#elif PIXELS_PER_ITEM == 8
+  const int8 v8 = v;
+#endif
+#if PIXELS_PER_ITEM >= 8
+  const int4 v4 = v8.lo | v8.hi;
+#elif PIXELS_PER_ITEM == 4
+  const int4 v4 = v;
+#endif
+#if PIXELS_PER_ITEM >= 4
+  const int2 v2 = v4.lo | v4.hi;
+#else
+  const int2 v2 = v;
+#endif
+  return (uint)(v2.x | v2.y);
+}
+#endif
+
 // The edge list and the index map, one work-item a row.
 // The last row writes totals: [0] edges, [1] strong ones.
 __kernel void list_edges(__global const uchar* mask, __global const ushort* b0, __global const ushort* b1, int W,
@@ -392,8 +415,7 @@ __kernel void list_edges(__global const uchar* mask, __global const ushort* b0, 
     STORE_V(intV, (intV)(-1), index, row + x);
     const intV on = convert_intV(vloadV(0, mask + row + x)) != 0;
     if (!any(on)) continue;
-    uint bits = 0;
-    for (int k = 0; k < PIXELS_PER_ITEM; ++k) bits |= (uint)(mask[row + x + k] != 0) << k;
+    uint bits = lane_bits(on);
     while (bits) {
       const int k = 31 - (int)clz(bits & (0u - bits));
       bits &= bits - 1;
