@@ -74,12 +74,13 @@ TEST(OpenCl, ABuildFailureCarriesTheBuildLog) {
 
 TEST(OpenCl, HysteresisFollowsAWeakSpiralFromOneStrongEnd) {
   // A faint spiral, bright only at its outer end: linking must run its whole
-  // length, through many tiles and back, pass after pass.
-  cv::Mat1b img(240, 320, uchar(100));
+  // length, through many tiles and back, pass after pass (the CPU shape's
+  // tiles are 256x64: the spiral crosses 3 x 7 of them).
+  cv::Mat1b img(480, 640, uchar(100));
   std::vector<cv::Point> spiral;
-  for (double a = 0; a < 6 * 2 * CV_PI; a += 0.002) {
-    const double r = 4 + 16 * a / (2 * CV_PI);
-    spiral.emplace_back(160 + static_cast<int>(r * std::cos(a)), 120 + static_cast<int>(r * std::sin(a)));
+  for (double a = 0; a < 6 * 2 * CV_PI; a += 0.001) {
+    const double r = 4 + 32 * a / (2 * CV_PI);
+    spiral.emplace_back(320 + static_cast<int>(r * std::cos(a)), 240 + static_cast<int>(r * std::sin(a)));
   }
   const std::size_t bright = spiral.size() * 39 / 40;
   cv::polylines(img, std::vector<cv::Point>(spiral.begin(), spiral.begin() + bright + 1), false, cv::Scalar(130), 3);

@@ -57,8 +57,11 @@ std::unique_ptr<Program> build(const DeviceInfo& device, bool cpu) {
   p->serial_hysteresis = cpu;
   p->context = cl::Context(device.device);
   choose_launch_shapes(*p, cpu);
-  if (cpu) {  // a work-item a tile: its stack of TILE_W * TILE_H ushorts is private memory
-    p->tile_w = 64, p->tile_h = 32;
+  // A CPU: a work-item a tile, its stack of TILE_W * TILE_H ushorts (32 KB)
+  // private memory. Large tiles: fewer borders to scan and fewer passes for a
+  // chain to cross them (64x32 took 1.3 ms a frame at 640x480, docs/OPENCL.md).
+  if (cpu) {
+    p->tile_w = 256, p->tile_h = 64;
     p->options = options_for(*p);
     p->program = build_source(p->context, device, kernel_source(), p->options);
     return p;
