@@ -81,49 +81,54 @@ __kernel void blur_columns(__global const ushort* rows0, __global const ushort* 
 // the whole image. The rows' sums roll through a ring of the last
 // 2 * MAX_BLUR_RADIUS + 1 rows (replicated borders: the rows above and below
 // are the first's and the last's), so the row pass is never written out and
-// read back. The host takes this kernel when both radii fit the ring.
+// read back. The host takes this kernel when both radii fit the ring, and
+// hands it the image padded (`pitch` bytes a row): MAX_BLUR_RADIUS replicated
+// pixels left of each row and enough right of it for the last strip's
+// vectors, so no load needs a clamp.
+// The row sums are ushorts, half the lanes' width of ints: a sum is at most
+// 255 * 256 (the taps sum to 256), and unsigned arithmetic wraps, so a
+// partial sum past 65535 still ends at the exact total.
 #define BLUR_RING (2 * MAX_BLUR_RADIUS + 1)
 static inline int ring_slot(int y) { return (y + MAX_BLUR_RADIUS) % BLUR_RING; }
-static inline ushortV ring_column_sum(const intV* ring, int y, __constant int* taps, int radius) {
-  intV sum = taps[radius] * ring[ring_slot(y)];
-  for (int k = 1; k <= radius; ++k) sum += taps[radius + k] * (ring[ring_slot(y - k)] + ring[ring_slot(y + k)]);
+static inline ushortV ring_column_sum(const ushortV* ring, int y, __constant int* taps, int radius) {
+  intV sum = taps[radius] * convert_intV(ring[ring_slot(y)]);
+  for (int k = 1; k <= radius; ++k)
+    sum += taps[radius + k] * (convert_intV(ring[ring_slot(y - k)]) + convert_intV(ring[ring_slot(y + k)]));
   return convert_ushortV((sum + (1 << (BLUR_SHIFT - 1))) >> BLUR_SHIFT);
 }
+// The first n pixels of a strip's row (all of them but in the last strip).
+static inline void store_strip(ushortV v, __global ushort* out, int i, int n) {
+  if (n == PIXELS_PER_ITEM) {
+    STORE_V(ushortV, v, out, i);
+    return;
+  }
+  ushort lanes[PIXELS_PER_ITEM];
+  vstoreV(v, 0, lanes);
+  for (int j = 0; j < n; ++j) out[i + j] = lanes[j];
+}
 
-__kernel void blur_strips(__global const uchar* grey, int W, int H, __constant int* taps0, int radius0,
+__kernel void blur_strips(__global const uchar* padded, int pitch, int W, int H, __constant int* taps0, int radius0,
                           __constant int* taps1, int radius1, __global ushort* b0, __global ushort* b1) {
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM;
   if (x0 >= W) return;
-  if (x0 + PIXELS_PER_ITEM > W) {  // the last, narrower strip: pixel by pixel, the same sums
-    for (int x = x0; x < W; ++x)
-      for (int y = 0; y < H; ++y) {
-        int sum0 = 0, sum1 = 0;
-        for (int k = -radius0; k <= radius0; ++k)
-          sum0 += taps0[k + radius0] * (int)row_sum(grey + clamp_index(y + k, H) * W, W, x, taps0, radius0);
-        for (int k = -radius1; k <= radius1; ++k)
-          sum1 += taps1[k + radius1] * (int)row_sum(grey + clamp_index(y + k, H) * W, W, x, taps1, radius1);
-        b0[y * W + x] = (ushort)((sum0 + (1 << (BLUR_SHIFT - 1))) >> BLUR_SHIFT);
-        b1[y * W + x] = (ushort)((sum1 + (1 << (BLUR_SHIFT - 1))) >> BLUR_SHIFT);
-      }
-    return;
-  }
-  intV ring0[BLUR_RING], ring1[BLUR_RING];
+  const int n = min(PIXELS_PER_ITEM, W - x0);
+  ushortV ring0[BLUR_RING], ring1[BLUR_RING];
   const int reach = max(radius0, radius1);
   for (int y = -reach; y < H + reach; ++y) {
-    __global const uchar* row = grey + clamp_index(y, H) * W;
-    const intV centre = grey_row_vector(row, x0, W);
-    intV sum0 = taps0[radius0] * centre, sum1 = taps1[radius1] * centre;
+    __global const uchar* row = padded + clamp_index(y, H) * pitch + MAX_BLUR_RADIUS + x0;
+    const ushortV centre = convert_ushortV(vloadV(0, row));
+    ushortV sum0 = (ushort)taps0[radius0] * centre, sum1 = (ushort)taps1[radius1] * centre;
     for (int k = 1; k <= reach; ++k) {
-      const intV pair = grey_row_vector(row, x0 - k, W) + grey_row_vector(row, x0 + k, W);
-      if (k <= radius0) sum0 += taps0[radius0 + k] * pair;
-      if (k <= radius1) sum1 += taps1[radius1 + k] * pair;
+      const ushortV pair = convert_ushortV(vloadV(0, row - k)) + convert_ushortV(vloadV(0, row + k));
+      if (k <= radius0) sum0 += (ushort)taps0[radius0 + k] * pair;
+      if (k <= radius1) sum1 += (ushort)taps1[radius1 + k] * pair;
     }
     ring0[ring_slot(y)] = sum0;
     ring1[ring_slot(y)] = sum1;
     const int out = y - reach;  // the rows out - reach .. out + reach are in the ring now
     if (out < 0) continue;
-    STORE_V(ushortV, ring_column_sum(ring0, out, taps0, radius0), b0, out * W + x0);
-    STORE_V(ushortV, ring_column_sum(ring1, out, taps1, radius1), b1, out * W + x0);
+    store_strip(ring_column_sum(ring0, out, taps0, radius0), b0, out * W + x0, n);
+    store_strip(ring_column_sum(ring1, out, taps1, radius1), b1, out * W + x0, n);
   }
 }
 #endif

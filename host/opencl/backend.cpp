@@ -17,6 +17,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include <opencv2/core.hpp>
+
 #include "host/opencl/program.hpp"
 #include "ref/search.hpp"
 
@@ -90,9 +92,8 @@ class OpenClBackend final : public Backend {
       settle();
       started_ = {};
     }
-    grey_in.copyTo(grey_kept_);  // the non-blocking write reads it after this returns
-    const int W = grey_kept_.cols, H = grey_kept_.rows;
-    const std::size_t pixels = grey_kept_.total();
+    const int W = grey_in.cols, H = grey_in.rows;
+    const std::size_t pixels = grey_in.total();
     const cl::Context& c = p_.context;
     out.device_tag = 0;  // out is not that map until finish_edges
     started_ = {nullptr, W, H, &out};
@@ -103,8 +104,19 @@ class OpenClBackend final : public Backend {
     DeviceMap& map = oldest();
     map.tag = 0;  // its old map is gone from here on
     started_.map = &map;
-    write("write image", grey_.at_least(c, pixels), pixels, grey_kept_.data);
-    blur(plan, W, H);
+    // The one-pass blur reads its rows padded (kernels/edges.cl's blur_strips).
+    // The non-blocking write reads the copy after this returns.
+    const bool strips = one_pass_blur(plan);
+    if (strips) {
+      const int pad = opencl::Program::kMaxBlurRadius;
+      const int last_strip = static_cast<int>(round_up(W, p_.pixels_per_item)) - W;
+      // Isolated: a view's border is its own edge, not its parent's pixels.
+      cv::copyMakeBorder(grey_in, grey_kept_, 0, 0, pad, pad + last_strip, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
+    } else {
+      grey_in.copyTo(grey_kept_);
+    }
+    write("write image", grey_.at_least(c, grey_kept_.total()), grey_kept_.total(), grey_kept_.data);
+    blur(plan, W, H, strips);
     run_2d(classify_, W, H, b0_(), b1_(), W, H, plan.high_sq, plan.low_sq, level_.at_least(c, pixels),
            map.mask.at_least(c, pixels));
     hysteresis_round(W, H, map, 0);
@@ -302,8 +314,14 @@ class OpenClBackend final : public Backend {
     return uploaded_;
   }
 
-  // The two Gaussians: their taps (written when they change), rows, then columns.
-  void blur(const EdgePlan& plan, int W, int H) {
+  // Both Gaussians fit blur_strips' ring (a CPU's kernels).
+  bool one_pass_blur(const EdgePlan& plan) const {
+    return blur_strips_ && static_cast<int>(std::max(plan.taps0.size(), plan.taps1.size())) / 2 <=
+                               opencl::Program::kMaxBlurRadius;
+  }
+  // The two Gaussians: their taps (written when they change), then one pass
+  // down strips of the padded image, or rows, then columns.
+  void blur(const EdgePlan& plan, int W, int H, bool strips) {
     const cl::Context& c = p_.context;
     for (const auto& [taps, kept] : {std::pair{&plan.taps0, &taps0_}, std::pair{&plan.taps1, &taps1_}})
       if (kept->second != *taps) {
@@ -312,10 +330,9 @@ class OpenClBackend final : public Backend {
       }
     const int r0 = static_cast<int>(plan.taps0.size()) / 2, r1 = static_cast<int>(plan.taps1.size()) / 2;
     const std::size_t pixels = static_cast<std::size_t>(W) * H;
-    if (blur_strips_ && std::max(r0, r1) <= opencl::Program::kMaxBlurRadius) {
-      const int strips = (W + p_.pixels_per_item - 1) / p_.pixels_per_item;
-      run_walks(*blur_strips_, strips, grey_(), W, H, taps0_.first(), r0, taps1_.first(), r1,
-                b0_.at_least(c, pixels * 2), b1_.at_least(c, pixels * 2));
+    if (strips) {
+      run_walks(*blur_strips_, (W + p_.pixels_per_item - 1) / p_.pixels_per_item, grey_(), grey_kept_.cols, W, H,
+                taps0_.first(), r0, taps1_.first(), r1, b0_.at_least(c, pixels * 2), b1_.at_least(c, pixels * 2));
       return;
     }
     run_2d(blur_rows_, W, H, grey_(), W, H, taps0_.first(), r0, taps1_.first(), r1, rows_[0].at_least(c, pixels * 2),
