@@ -6,9 +6,15 @@
 // lanes): the nearest edge in the column (the upper one on a tie), its
 // squared distance (FAR_SQUARED beyond R) and its index in the edge list, so
 // that phase 2 picks it up with the distance and needs no lookup of its own.
-// col_row is the downward sweep's scratch.
+// col_row is the downward sweep's scratch. col_sq and col_edge have rows of
+// `pitch` values: PIXELS_PER_ITEM of padding (no edge) left of the image's
+// columns and at least as many right of them, so that phase 2's vectors
+// load any window they reach without a clamp (COLUMN(x, y) is where column x
+// of row y is).
+#define COLUMN(x, y) ((y) * pitch + PIXELS_PER_ITEM + (x))
 static inline void nearest_in_column(__global const uchar* mask, __global const int* index, int W, int H, int R2,
-                                     int x, __global int* col_sq, __global int* col_row, __global int* col_edge) {
+                                     int x, int pitch, __global int* col_sq, __global int* col_row,
+                                     __global int* col_edge) {
   int above = -1;
   for (int y = 0; y < H; ++y) {
     if (mask[y * W + x]) above = y;
@@ -19,15 +25,22 @@ static inline void nearest_in_column(__global const uchar* mask, __global const 
     if (mask[y * W + x]) below = y;
     int row = col_row[y * W + x];
     if (below >= 0 && (row < 0 || below - y < y - row)) row = below;
-    col_sq[y * W + x] = row < 0 || (y - row) * (y - row) > R2 ? FAR_SQUARED : (y - row) * (y - row);
-    col_edge[y * W + x] = row < 0 ? -1 : index[row * W + x];
+    col_sq[COLUMN(x, y)] = row < 0 || (y - row) * (y - row) > R2 ? FAR_SQUARED : (y - row) * (y - row);
+    col_edge[COLUMN(x, y)] = row < 0 ? -1 : index[row * W + x];
   }
 }
 
-__kernel void distance_columns(__global const uchar* mask, __global const int* index, int W, int H, int R2,
+__kernel void distance_columns(__global const uchar* mask, __global const int* index, int W, int H, int R2, int pitch,
                                __global int* col_sq, __global int* col_row, __global int* col_edge) {
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM;
   if (x0 >= W) return;
+  // The first work-item writes the left padding, the last the right.
+  const int pad_from = x0 == 0 ? -PIXELS_PER_ITEM : W, pad_to = x0 + PIXELS_PER_ITEM >= W ? pitch - PIXELS_PER_ITEM : 0;
+  for (int y = 0; y < H && pad_from < pad_to; ++y)
+    for (int x = pad_from; x < pad_to; x = x == -1 ? W : x + 1) {
+      col_sq[COLUMN(x, y)] = FAR_SQUARED;
+      col_edge[COLUMN(x, y)] = -1;
+    }
 #if PIXELS_PER_ITEM > 1
   if (x0 + PIXELS_PER_ITEM <= W) {
     // The edges' indices ride along with their rows (col_edge: the downward sweep's, then the nearer).
@@ -37,7 +50,7 @@ __kernel void distance_columns(__global const uchar* mask, __global const int* i
       above = select(above, (intV)(y), on);
       above_edge = select(above_edge, vloadV(0, index + y * W + x0), on);
       STORE_V(intV, above, col_row, y * W + x0);
-      STORE_V(intV, above_edge, col_edge, y * W + x0);
+      STORE_V(intV, above_edge, col_edge, COLUMN(x0, y));
     }
     intV below = (intV)(-1), below_edge = (intV)(-1);
     for (int y = H - 1; y >= 0; --y) {
@@ -47,26 +60,26 @@ __kernel void distance_columns(__global const uchar* mask, __global const int* i
       intV row = vloadV(0, col_row + y * W + x0);
       const intV take = (below >= 0) & ((row < 0) | (below - (intV)(y) < (intV)(y) - row));
       row = select(row, below, take);
-      STORE_V(intV, select(vloadV(0, col_edge + y * W + x0), below_edge, take), col_edge, y * W + x0);
+      STORE_V(intV, select(vloadV(0, col_edge + COLUMN(x0, y)), below_edge, take), col_edge, COLUMN(x0, y));
       const intV d = (intV)(y) - row;
-      STORE_V(intV, select(d * d, (intV)(FAR_SQUARED), (row < 0) | (d * d > R2)), col_sq, y * W + x0);
+      STORE_V(intV, select(d * d, (intV)(FAR_SQUARED), (row < 0) | (d * d > R2)), col_sq, COLUMN(x0, y));
     }
     return;
   }
 #endif
   for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x)
-    nearest_in_column(mask, index, W, H, R2, x, col_sq, col_row, col_edge);
+    nearest_in_column(mask, index, W, H, R2, x, pitch, col_sq, col_row, col_edge);
 }
 
 // Phase 2, one work-item a pixel (PIXELS_PER_ITEM of a row): the least
 // (x - i)^2 + G(i) over the columns within R (the leftmost on a tie); INT_MAX
 // and -1 beyond R.
-static inline void nearest_in_window(__global const int* col_sq, __global const int* col_edge, int W, int R, int x,
-                                     int y, __global int* squared, __global int* nearest) {
+static inline void nearest_in_window(__global const int* col_sq, __global const int* col_edge, int W, int R,
+                                     int pitch, int x, int y, __global int* squared, __global int* nearest) {
   int best = FAR_SQUARED, arg = -1;
   const int lo = max(0, x - R), hi = min(W - 1, x + R);
   for (int i = lo; i <= hi; ++i) {
-    const int v = (x - i) * (x - i) + col_sq[y * W + i];
+    const int v = (x - i) * (x - i) + col_sq[COLUMN(i, y)];
     if (v < best) {
       best = v;
       arg = i;
@@ -74,33 +87,25 @@ static inline void nearest_in_window(__global const int* col_sq, __global const 
   }
   const int none = best > R * R;
   squared[y * W + x] = none ? INT_MAX : best;
-  nearest[y * W + x] = none ? -1 : col_edge[y * W + arg];
+  nearest[y * W + x] = none ? -1 : col_edge[COLUMN(arg, y)];
 }
 
-#if PIXELS_PER_ITEM > 1
-// PIXELS_PER_ITEM values of a row from x on, `fill` where they are outside it.
-static inline intV row_vector_or(__global const int* row, int x, int W, int fill) {
-  if (x >= 0 && x + PIXELS_PER_ITEM <= W) return vloadV(0, row + x);
-  int v[PIXELS_PER_ITEM];
-  for (int j = 0; j < PIXELS_PER_ITEM; ++j) v[j] = x + j >= 0 && x + j < W ? row[x + j] : fill;
-  return vloadV(0, v);
-}
-#endif
 
-__kernel void distance_rows(__global const int* col_sq, __global const int* col_edge, int W, int H, int R,
+__kernel void distance_rows(__global const int* col_sq, __global const int* col_edge, int W, int H, int R, int pitch,
                             __global int* squared, __global int* nearest) {
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
   if (x0 >= W || y >= H) return;
 #if PIXELS_PER_ITEM > 1
   if (x0 + PIXELS_PER_ITEM <= W) {
     // The same columns in the same order for every lane: i = x - R ... x + R;
-    // a column outside the image is as far as one without an edge.
+    // a column outside the image is as far as one without an edge (the
+    // padding's), and offsets where every lane's is outside are left out.
     intV best = (intV)(FAR_SQUARED), edge = (intV)(-1);
-    for (int o = -R; o <= R; ++o) {
-      const intV v = (intV)(o * o) + row_vector_or(col_sq + y * W, x0 + o, W, FAR_SQUARED);
+    for (int o = max(-R, 1 - PIXELS_PER_ITEM - x0); o <= min(R, W - 1 - x0); ++o) {
+      const intV v = (intV)(o * o) + vloadV(0, col_sq + COLUMN(x0 + o, y));
       const intV better = v < best;
       best = select(best, v, better);
-      edge = select(edge, row_vector_or(col_edge + y * W, x0 + o, W, -1), better);
+      edge = select(edge, vloadV(0, col_edge + COLUMN(x0 + o, y)), better);
     }
     const intV none = best > (intV)(R * R);
     STORE_V(intV, select(best, (intV)(INT_MAX), none), squared, y * W + x0);
@@ -108,5 +113,6 @@ __kernel void distance_rows(__global const int* col_sq, __global const int* col_
     return;
   }
 #endif
-  for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x) nearest_in_window(col_sq, col_edge, W, R, x, y, squared, nearest);
+  for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x)
+    nearest_in_window(col_sq, col_edge, W, R, pitch, x, y, squared, nearest);
 }

@@ -170,9 +170,12 @@ class OpenClBackend final : public Backend {
     if (pixels == 0) return;
     DeviceMap& map = on_device(edges);
     const int column_items = (W + p_.pixels_per_item - 1) / p_.pixels_per_item;
-    run_walks(distance_columns_, column_items, map.mask(), map.index(), W, H, R * R, col_sq_.at_least(c, pixels * 4),
-              col_row_.at_least(c, pixels * 4), col_edge_.at_least(c, pixels * 4));
-    run_2d(distance_rows_, W, H, col_sq_(), col_edge_(), W, H, R, squared_.at_least(c, pixels * 4),
+    // The columns' rows padded by a vector each side (kernels/distance.cl), a whole number of vectors.
+    const int pitch = static_cast<int>(round_up(W, p_.pixels_per_item)) + 2 * p_.pixels_per_item;
+    const std::size_t padded = static_cast<std::size_t>(pitch) * H;
+    run_walks(distance_columns_, column_items, map.mask(), map.index(), W, H, R * R, pitch,
+              col_sq_.at_least(c, padded * 4), col_row_.at_least(c, pixels * 4), col_edge_.at_least(c, padded * 4));
+    run_2d(distance_rows_, W, H, col_sq_(), col_edge_(), W, H, R, pitch, squared_.at_least(c, pixels * 4),
            nearest_.at_least(c, pixels * 4));
     read("read distances", squared_(), pixels * 4, out.squared.data);
     read("read nearest edges", nearest_(), pixels * 4, out.nearest.data, CL_TRUE);
