@@ -5,6 +5,7 @@
 // empty images. Its equivalence with the reference: test_backend_equivalence.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -99,27 +100,35 @@ TEST(OpenCl, HysteresisFollowsAWeakSpiralFromOneStrongEnd) {
   EXPECT_GT(a.edges.size(), 3000u);  // both sides of 6 turns
 }
 
-TEST(OpenCl, TheKernelsShapedForAGpuEqualTheReferenceToo) {
+TEST(OpenCl, TheKernelsShapedForAGpuOrANarrowerCpuEqualTheReferenceToo) {
   // PoCL's CPU device gets the cpu shape in Backends/Equivalence; here it
   // runs the shape a GPU gets (a pixel a work-item, hysteresis by work-groups)
-  // through every stage, so that both shapes are tested where CI runs.
-  const auto ref = make_backend("ref"), gpu = make_opencl_backend("", opencl::KernelShape::gpu);
+  // and the cpu shape at half its vectors' width (a NEON core's) through
+  // every stage, so that all three are tested where CI runs.
+  const opencl::DeviceInfo device = opencl::choose_device("");
+  const int lanes = opencl::program_for(device, opencl::KernelShape::cpu).pixels_per_item;
+  EXPECT_EQ(opencl::program_for(device, opencl::KernelShape::cpu_narrow).pixels_per_item, std::max(2, lanes / 2));
+  const auto ref = make_backend("ref");
   std::mt19937 rng(5);
-  for (const cv::Mat1b& img : test_images())
-    for (const EdgeParams& p : {EdgeParams{}, with_thresholds(2, 1), with_thresholds(30, 6)}) {
-      EdgeMap a, b;
-      ref->edges(img, edge_plan(p), a);
-      gpu->edges(img, edge_plan(p), b);
-      expect_equal_maps(a, b, size_of(img) + " gpu shape");
-      DistanceField da, db;
-      ref->distance(a, {}, da);
-      gpu->distance(a, {}, db);
-      EXPECT_EQ(cv::countNonZero(da.squared != db.squared), 0) << size_of(img);
-      EXPECT_EQ(cv::countNonZero(da.nearest != db.nearest), 0) << size_of(img);
-      if (a.edges.empty()) continue;
-      std::vector<SearchResult> results;
-      expect_same_search(*ref, *gpu, a, random_requests(a, 500, rng), size_of(img) + " gpu shape", results);
-    }
+  for (const auto shape : {opencl::KernelShape::gpu, opencl::KernelShape::cpu_narrow}) {
+    const std::string shape_name = shape == opencl::KernelShape::gpu ? " gpu shape" : " narrow cpu shape";
+    const auto cl = make_opencl_backend("", shape);
+    for (const cv::Mat1b& img : test_images())
+      for (const EdgeParams& p : {EdgeParams{}, with_thresholds(2, 1), with_thresholds(30, 6)}) {
+        EdgeMap a, b;
+        ref->edges(img, edge_plan(p), a);
+        cl->edges(img, edge_plan(p), b);
+        expect_equal_maps(a, b, size_of(img) + shape_name);
+        DistanceField da, db;
+        ref->distance(a, {}, da);
+        cl->distance(a, {}, db);
+        EXPECT_EQ(cv::countNonZero(da.squared != db.squared), 0) << size_of(img) << shape_name;
+        EXPECT_EQ(cv::countNonZero(da.nearest != db.nearest), 0) << size_of(img) << shape_name;
+        if (a.edges.empty()) continue;
+        std::vector<SearchResult> results;
+        expect_same_search(*ref, *cl, a, random_requests(a, 500, rng), size_of(img) + shape_name, results);
+      }
+  }
 }
 
 TEST(OpenCl, WideGaussiansEqualTheReferenceInBothBlurs) {

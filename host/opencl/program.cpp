@@ -21,7 +21,7 @@ bool tile_fits(const DeviceInfo& d, int w, int h) {
          static_cast<std::size_t>(h) <= d.max_item_sizes[1] && bytes <= d.local_memory;
 }
 
-void choose_launch_shapes(Program& p, bool cpu) {
+void choose_launch_shapes(Program& p, bool cpu, bool narrow) {
   const DeviceInfo& d = p.device;
   // A CPU: twice the device's own int vector width (two registers a vector),
   // at most OpenCL C's 16: a work-item's fixed costs (a row's borders, a
@@ -30,6 +30,7 @@ void choose_launch_shapes(Program& p, bool cpu) {
   // distance_rows 2.1 -> 1.3 a frame at 640x480 (docs/OPENCL.md).
   p.pixels_per_item = 1;
   while (cpu && p.pixels_per_item < 16 && p.pixels_per_item <= d.native_int_width) p.pixels_per_item *= 2;
+  if (narrow) p.pixels_per_item = std::max(2, p.pixels_per_item / 2);
   // A GPU: 32 pixels of a row by 4 rows. A CPU: 8 vectors by 8 rows, so that a
   // row's few vectors are not rounded up to many idle work-items.
   p.local_x = std::min<std::size_t>(cpu ? 8 : 32, std::min(d.max_work_group, d.max_item_sizes[0]));
@@ -51,12 +52,13 @@ std::string options_for(const Program& p) {
 
 // The largest tile that both the device and the built kernel take (its
 // registers and local memory can lower the device's limit).
-std::unique_ptr<Program> build(const DeviceInfo& device, bool cpu) {
+std::unique_ptr<Program> build(const DeviceInfo& device, KernelShape shape) {
+  const bool cpu = shape == KernelShape::cpu || shape == KernelShape::cpu_narrow;
   auto p = std::make_unique<Program>();
   p->device = device;
   p->serial_hysteresis = cpu;
   p->context = cl::Context(device.device);
-  choose_launch_shapes(*p, cpu);
+  choose_launch_shapes(*p, cpu, shape == KernelShape::cpu_narrow);
   // A CPU: a work-item a tile, its stack of TILE_W * TILE_H ushorts (32 KB)
   // private memory. Large tiles: fewer borders to scan and fewer passes for a
   // chain to cross them (64x32 took 1.3 ms a frame at 640x480, docs/OPENCL.md).
@@ -99,11 +101,11 @@ cl::Program build_source(const cl::Context& context, const DeviceInfo& device, c
 
 const Program& program_for(const DeviceInfo& device, KernelShape shape) {
   static std::mutex mutex;
-  static std::map<std::pair<cl_device_id, bool>, std::unique_ptr<Program>> built;
-  const bool cpu = shape == KernelShape::automatic ? device.type == "CPU" : shape == KernelShape::cpu;
+  static std::map<std::pair<cl_device_id, KernelShape>, std::unique_ptr<Program>> built;
+  if (shape == KernelShape::automatic) shape = device.type == "CPU" ? KernelShape::cpu : KernelShape::gpu;
   const std::lock_guard<std::mutex> lock(mutex);
-  std::unique_ptr<Program>& p = built[{device.device(), cpu}];
-  if (!p) p = build(device, cpu);
+  std::unique_ptr<Program>& p = built[{device.device(), shape}];
+  if (!p) p = build(device, shape);
   return *p;
 }
 

@@ -13,12 +13,15 @@ namespace thinobs::opencl {
 const char* kernel_source();
 
 // How the kernels are shaped for a device (all give the same results):
-//   cpu: a vector of the device's native int width of pixels a work-item
-//        (PIXELS_PER_ITEM), hysteresis by a work-item a tile flooding it alone
-//        (HYSTERESIS_SERIAL);
+//   cpu: a vector of twice the device's native int width of pixels a
+//        work-item, at most 16 (PIXELS_PER_ITEM), hysteresis by a work-item a
+//        tile flooding it alone (HYSTERESIS_SERIAL);
+//   cpu_narrow: the same with vectors half as wide, what a CPU of half the
+//        lanes gets (8 here: a 4-lane NEON core's), so that the tests run
+//        that width where CI runs;
 //   gpu: a pixel a work-item, hysteresis by a work-group a tile;
 //   automatic: cpu on a CPU device, gpu on any other.
-enum class KernelShape { automatic, cpu, gpu };
+enum class KernelShape { automatic, cpu, cpu_narrow, gpu };
 
 struct Program {
   DeviceInfo device;
