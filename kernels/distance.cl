@@ -30,17 +30,22 @@ static inline void nearest_in_column(__global const uchar* mask, __global const 
   }
 }
 
+static inline void no_edge_in_columns(int from, int to, int H, int pitch, __global int* col_sq,
+                                      __global int* col_edge) {
+  for (int y = 0; y < H; ++y)
+    for (int x = from; x < to; ++x) {
+      col_sq[COLUMN(x, y)] = FAR_SQUARED;
+      col_edge[COLUMN(x, y)] = -1;
+    }
+}
+
 __kernel void distance_columns(__global const uchar* mask, __global const int* index, int W, int H, int R2, int pitch,
                                __global int* col_sq, __global int* col_row, __global int* col_edge) {
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM;
   if (x0 >= W) return;
   // The first work-item writes the left padding, the last the right.
-  const int pad_from = x0 == 0 ? -PIXELS_PER_ITEM : W, pad_to = x0 + PIXELS_PER_ITEM >= W ? pitch - PIXELS_PER_ITEM : 0;
-  for (int y = 0; y < H && pad_from < pad_to; ++y)
-    for (int x = pad_from; x < pad_to; x = x == -1 ? W : x + 1) {
-      col_sq[COLUMN(x, y)] = FAR_SQUARED;
-      col_edge[COLUMN(x, y)] = -1;
-    }
+  if (x0 == 0) no_edge_in_columns(-PIXELS_PER_ITEM, 0, H, pitch, col_sq, col_edge);
+  if (x0 + PIXELS_PER_ITEM >= W) no_edge_in_columns(W, pitch - PIXELS_PER_ITEM, H, pitch, col_sq, col_edge);
 #if PIXELS_PER_ITEM > 1
   if (x0 + PIXELS_PER_ITEM <= W) {
     // The edges' indices ride along with their rows (col_edge: the downward sweep's, then the nearer).

@@ -321,6 +321,30 @@ void hysteresis_pass(__global const uchar* level, __global const uchar* mask_in,
 }
 #endif
 
+#if PIXELS_PER_ITEM > 1
+// The sum of a vector's lanes, by halves.
+static inline int lane_sum(intV v) {
+#if PIXELS_PER_ITEM == 16
+  const int8 v8 = v.lo + v.hi;
+#elif PIXELS_PER_ITEM == 8
+  const int8 v8 = v;
+#endif
+#if PIXELS_PER_ITEM >= 8
+  const int4 v4 = v8.lo + v8.hi;
+#elif PIXELS_PER_ITEM == 4
+  const int4 v4 = v;
+#endif
+#if PIXELS_PER_ITEM >= 4
+  const int2 v2 = v4.lo + v4.hi;
+#else
+  const int2 v2 = v;
+#endif
+  return v2.x + v2.y;
+}
+// Bit k set where lane k of a comparison's result is (distinct bits: their sum).
+static inline uint lane_bits(intV on) { return (uint)lane_sum(on & ((intV)(1) << vloadV(0, kLane))); }
+#endif
+
 // Edges per row (and the strong among them), one work-item a row.
 __kernel void count_row_edges(__global const uchar* mask, __global const uchar* level, int W, int H,
                               __global int* row_edges, __global int* row_strong) {
@@ -334,7 +358,7 @@ __kernel void count_row_edges(__global const uchar* mask, __global const uchar* 
     on_v += on;
     strong_v += on & (convert_intV(vloadV(0, level + y * W + x)) == 2);
   }
-  for (int k = 0; k < PIXELS_PER_ITEM; ++k) n -= ((int*)&on_v)[k], strong -= ((int*)&strong_v)[k];
+  n = -lane_sum(on_v), strong = -lane_sum(strong_v);
 #endif
   for (; x < W; ++x) {
     const int on = mask[y * W + x] != 0;
@@ -373,29 +397,6 @@ static inline void list_edge(__global const ushort* b0, __global const ushort* b
   index[row + x] = n;
   edges[n] = e;
 }
-
-#if PIXELS_PER_ITEM > 1
-// Bit k set where lane k of a comparison's result is.
-static inline uint lane_bits(intV on) {
-  const intV v = on & ((intV)(1) << vloadV(0, kLane));
-#if PIXELS_PER_ITEM == 16
-  const int8 v8 = v.lo | v.hi;
-#elif PIXELS_PER_ITEM == 8
-  const int8 v8 = v;
-#endif
-#if PIXELS_PER_ITEM >= 8
-  const int4 v4 = v8.lo | v8.hi;
-#elif PIXELS_PER_ITEM == 4
-  const int4 v4 = v;
-#endif
-#if PIXELS_PER_ITEM >= 4
-  const int2 v2 = v4.lo | v4.hi;
-#else
-  const int2 v2 = v;
-#endif
-  return (uint)(v2.x | v2.y);
-}
-#endif
 
 // The edge list and the index map, one work-item a row.
 // The last row writes totals: [0] edges, [1] strong ones.
