@@ -127,6 +127,7 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
     q.origin_x = static_cast<float>(p0.x()), q.origin_y = static_cast<float>(p0.y());
     q.dir_x = static_cast<float>(s.dir.x()), q.dir_y = static_cast<float>(s.dir.y());
     q.t_min = 0, q.t_max = static_cast<float>(length);
+    clip_to_image(q, g.width, g.height);  // a near depth's end of the line often lies far off the image
     q.gx = edges[i].gx, q.gy = edges[i].gy;
     segments[i] = s;
   }

@@ -36,4 +36,33 @@ EdgePlan edge_plan(const EdgeParams& p) {
   return plan;
 }
 
+void clip_to_image(SearchRequest& r, int width, int height) {
+  if (!(r.t_max >= r.t_min) || r.t_min != std::floor(r.t_min) || !std::isfinite(r.origin_x) ||
+      !std::isfinite(r.origin_y))
+    return;
+  const double last_step = std::floor(static_cast<double>(r.t_max) - r.t_min);
+  double lo = 0, hi = last_step;  // the steps k kept, t = t_min + k
+  // A step's pixel is inside along an axis when origin + t dir lies in
+  // [-0.5, n - 0.5); kept: [-1.5, n + 0.5].
+  const auto keep_inside = [&](double origin, double dir, int n) {
+    const double a = -1.5 - origin, b = n + 0.5 - origin;
+    if (dir == 0) {
+      if (a > 0 || b < 0) hi = -1;
+      return;
+    }
+    const double k0 = a / dir - r.t_min, k1 = b / dir - r.t_min;
+    lo = std::max(lo, std::floor(std::min(k0, k1)));
+    hi = std::min(hi, std::ceil(std::max(k0, k1)));
+  };
+  keep_inside(r.origin_x, r.dir_x, width);
+  keep_inside(r.origin_y, r.dir_y, height);
+  if (hi < lo) {
+    r.t_max = r.t_min - 1;  // nothing to walk
+    return;
+  }
+  const float t_min = r.t_min;
+  r.t_min = static_cast<float>(t_min + lo);
+  r.t_max = static_cast<float>(t_min + hi);
+}
+
 }  // namespace thinobs

@@ -118,6 +118,14 @@ struct SearchRequest {
   float gx = 0, gy = 0;        // the query edge's gradient, as it should look in the other view
 };
 
+// The request cut to the steps whose pixel can fall inside a width x height
+// image (a pixel's margin each side, against the floats' rounding), so that
+// no backend walks a line's far end off the image. t_min and t_max move by
+// whole steps: with a whole t_min (else the request is left as it is) and t
+// under 2^24 the steps kept keep their t exactly, and every backend finds the
+// same candidates as on the whole segment.
+void clip_to_image(SearchRequest& r, int width, int height);
+
 // Where a candidate edge lies along a request's line: where the line crosses
 // the candidate's edge (the line through its subpixel crossing, normal to its
 // gradient). At a shallow angle that crossing moves by the edge's position

@@ -25,11 +25,16 @@ typedef struct {
   int W, words, raster_order;
 } Target;
 
+// The edges at pixels before (x, y) in raster order.
+static inline int edges_before(const Target* t, int x, int y) {
+  const int w = y * t->words + (x >> 5);
+  return t->before[w] + (int)popcount(t->bits[w] & ((1u << (x & 31)) - 1u));
+}
+
 static inline int edge_at(const Target* t, int x, int y) {
   if (!t->raster_order) return t->index[y * t->W + x];
   const int w = y * t->words + (x >> 5);
-  const uint word = t->bits[w], bit = 1u << (x & 31);
-  return (word & bit) ? t->before[w] + (int)popcount(word & (bit - 1u)) : -1;
+  return (t->bits[w] >> (x & 31)) & 1u ? edges_before(t, x, y) : -1;
 }
 
 static inline void consider(const Target* t, __global const EdgePixel* edges, int x, int y, const SearchRequest* r,
@@ -41,8 +46,7 @@ static inline void consider(const Target* t, __global const EdgePixel* edges, in
 // A request along a row (direction exactly (1, 0) or (-1, 0)) whose steps'
 // pixels are one run of consecutive pixels, which rounding nearly always
 // gives and which is checked here: its edges are a run of the raster-order
-// list, from the first edge found from one end of the row segment to the
-// last found from the other. 0: not such a request, walk it.
+// list, the ranks of the segment's ends apart. 0: not such a request, walk it.
 static inline int along_row(const Target* t, __global const EdgePixel* edges, int W, int H, const SearchRequest* r,
                             int steps, float ratio2, float cos_max2, float* n, float* mean, float* m2) {
   if (r->dir_y != 0.0f || (r->dir_x != 1.0f && r->dir_x != -1.0f)) return 0;
@@ -64,10 +68,9 @@ static inline int along_row(const Target* t, __global const EdgePixel* edges, in
   if (y < 0 || y >= H) return 1;
   const int x1 = x0 + (steps - 1) * dx;
   const int lo = max(0, min(x0, x1)), hi = min(W - 1, max(x0, x1));
-  int first = -1, last = -1;
-  for (int x = lo; x <= hi && first < 0; ++x) first = edge_at(t, x, y);
-  for (int x = hi; x >= lo && last < 0; --x) last = edge_at(t, x, y);
-  if (first < 0) return 1;
+  if (lo > hi) return 1;
+  // The run's ends by rank, without a scan of the row: empty when last < first.
+  const int first = edges_before(t, lo, y), last = edges_before(t, hi, y) + (edge_at(t, hi, y) >= 0) - 1;
   if (dx > 0)
     for (int e = first; e <= last; ++e) consider_edge(edges, e, r, ratio2, cos_max2, n, mean, m2);
   else

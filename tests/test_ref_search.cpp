@@ -1,6 +1,9 @@
 // Stage "search" of the reference backend on constructed edge maps.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include "host/backend.hpp"
 #include "ref/search.hpp"
 
@@ -124,4 +127,32 @@ TEST(RefSearch, RangeAndImageBoundsLimitTheSegment) {
   const auto px = ref::segment_pixels(d, 30, 5);
   for (std::size_t i = 1; i < px.size(); ++i) EXPECT_FALSE(px[i].x == px[i - 1].x && px[i].y == px[i - 1].y);
   EXPECT_EQ(px.back().y, 4);
+}
+
+TEST(RefSearch, ClippingToTheImageKeepsEverySegmentPixel) {
+  const int W = 64, H = 48;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> origin(-300.0f, 300.0f), angle(-3.1416f, 3.1416f), length(0.0f, 900.0f);
+  const auto steps = [](const SearchRequest& r) { return r.t_max >= r.t_min ? std::floor(r.t_max - r.t_min) + 1 : 0; };
+  double before = 0, after = 0;
+  for (int i = 0; i < 20000; ++i) {
+    SearchRequest r;
+    r.origin_x = origin(rng), r.origin_y = origin(rng);
+    const float a = i % 10 == 0 ? 0.0f : i % 10 == 1 ? 1e-6f : angle(rng);  // the axes and nearly them too
+    r.dir_x = std::cos(a), r.dir_y = std::sin(a);
+    r.t_min = static_cast<float>(static_cast<int>(length(rng)) - 450), r.t_max = r.t_min + length(rng);
+    SearchRequest clipped = r;
+    clip_to_image(clipped, W, H);
+    const auto whole = ref::segment_pixels(r, W, H), kept = ref::segment_pixels(clipped, W, H);
+    ASSERT_EQ(whole.size(), kept.size()) << "request " << i;
+    for (std::size_t k = 0; k < whole.size(); ++k) {
+      ASSERT_EQ(whole[k].x, kept[k].x) << "request " << i << " pixel " << k;
+      ASSERT_EQ(whole[k].y, kept[k].y) << "request " << i << " pixel " << k;
+      ASSERT_EQ(whole[k].t, kept[k].t) << "request " << i << " pixel " << k;
+    }
+    ASSERT_LE(steps(clipped), std::max<double>(steps(r), 0)) << "request " << i;
+    before += steps(r), after += steps(clipped);
+  }
+  // Most of these segments lie off the image: clipping leaves a small part of their steps.
+  EXPECT_LT(after, 0.2 * before);
 }
