@@ -95,7 +95,6 @@ static inline void nearest_in_window(__global const int* col_sq, __global const 
   nearest[y * W + x] = none ? -1 : col_edge[COLUMN(arg, y)];
 }
 
-
 __kernel void distance_rows(__global const int* col_sq, __global const int* col_edge, int W, int H, int R, int pitch,
                             __global int* squared, __global int* nearest) {
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);

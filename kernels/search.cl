@@ -69,8 +69,10 @@ static inline int along_row(const Target* t, __global const EdgePixel* edges, in
   const int x1 = x0 + (steps - 1) * dx;
   const int lo = max(0, min(x0, x1)), hi = min(W - 1, max(x0, x1));
   if (lo > hi) return 1;
-  // The run's ends by rank, without a scan of the row: empty when last < first.
-  const int first = edges_before(t, lo, y), last = edges_before(t, hi, y) + (edge_at(t, hi, y) >= 0) - 1;
+  // The run's ends by rank, without a scan of the row: the first edge at or
+  // after lo, the last at or before hi (empty when last < first).
+  const int at_hi = edge_at(t, hi, y);
+  const int first = edges_before(t, lo, y), last = at_hi >= 0 ? at_hi : edges_before(t, hi, y) - 1;
   if (dx > 0)
     for (int e = first; e <= last; ++e) consider_edge(edges, e, r, ratio2, cos_max2, n, mean, m2);
   else
