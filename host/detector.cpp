@@ -92,10 +92,26 @@ void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& ed
 }
 
 void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& T_new_earlier,
-                               std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state) {
+                               const Eigen::Matrix3d& translation_covariance, std::vector<DetectedEdge>& edges,
+                               std::vector<InverseDepth>& state) {
   // A new edge at inverse depth rho lies in the earlier frame at pi(a + rho b),
   // a = R' m, b = v' with (R', v') = earlier <- new: a segment of the epipolar line.
   const Eigen::Isometry3d T = T_new_earlier.inverse();
+  // The search takes the motion as exact; the length of its translation is
+  // not. A temporal depth scales with it, and the tracker takes its steps
+  // from those depths: left out, a step tracked short makes the depths near
+  // and those depths the next steps short, frame after frame (RESULTS.md,
+  // motion: the floor 4 % near, the path 4.6 % short). So each match's
+  // position counts that length's variance too. Only the length: the
+  // translation's whole covariance, counted as independent from edge to
+  // edge, blurred the near obstacles' depths (hit rate 0.965 -> 0.937).
+  // b = v' = -R^T t, in the earlier frame's axes.
+  Eigen::Matrix3d length_covariance = Eigen::Matrix3d::Zero();
+  if (T.translation().norm() > 1e-4) {
+    const Eigen::Vector3d along = T.translation().normalized();
+    const Eigen::Matrix3d b_covariance = T.linear() * translation_covariance * T.linear().transpose();
+    length_covariance = along.dot(b_covariance * along) * along * along.transpose();
+  }
   const RectifiedGeometry& g = geometry_;
   const auto project = [&](const Eigen::Vector3d& X) { return Eigen::Vector2d(g.fx * X.x() / X.z() + g.cx, g.fy * X.y() / X.z() + g.cy); };
   std::vector<Segment>& segments = segments_;
@@ -149,8 +165,11 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
     const double depth_term = s.a.z() + rho * s.b.z();
     const double dt_drho = (Q * s.a.z() - P * s.b.z()) / (depth_term * depth_term);
     if (!(std::abs(dt_drho) > 1e-9)) continue;
-    const double var =
-        (r.variance + quantisation) * aperture_factor(edges[i].gx, edges[i].gy, s.dir.x(), s.dir.y(), config_.min_aperture_cos) / (dt_drho * dt_drho);
+    const Eigen::Vector2d normal = Eigen::Vector2d(edges[i].gx, edges[i].gy).normalized();
+    const double length_px2 = landing_variance_px2(s.a + rho * s.b, rho, normal, length_covariance, g);
+    const double var = (r.variance + quantisation + length_px2) *
+                       aperture_factor(edges[i].gx, edges[i].gy, s.dir.x(), s.dir.y(), config_.min_aperture_cos) /
+                       (dt_drho * dt_drho);
     // A new edge: stereo has no prior to fuse with; mono starts from a vague guess.
     const InverseDepth prior = state[i].rho > 0 ? state[i]
                                : config_.mode == Mode::mono
@@ -251,6 +270,10 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   // 2. Tracking of the previous frame's edges, started at the prior.
   t0 = std::chrono::steady_clock::now();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  // What is known of T's translation: the tracker's covariance, else the prior's loosest noise.
+  const double untracked_sigma =
+      config_.mode == Mode::mono ? config_.mono_translation_sigma : config_.tracker.prior_along_track_sigma;
+  Eigen::Matrix3d step_covariance = untracked_sigma * untracked_sigma * Eigen::Matrix3d::Identity();
   bool propagate_depths = false;
   if (have_previous_) {
     const double dt = (frame.t - previous_t_) * 1e-9;
@@ -309,6 +332,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
       // Lost: stereo starts the map afresh rather than carry depths with a wrong
       // pose; mono, which could not, carries them with the prior.
       T = tr.lost ? prior.T_new_current : tr.T_new_current;
+      if (!tr.lost) step_covariance = tr.covariance.bottomRightCorner<3, 3>();
       propagate_depths = !tr.lost || config_.mode == Mode::mono;
       gyro_bias_.update(raw_prior, dt, tr);
     }
@@ -387,7 +411,14 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   if (have_previous_ && pose_usable && previous_t_ != frame.t) {
     // Forward motion gives one frame little parallax: look a few frames back.
     PastFrame& earlier = past_.front();
-    temporal_update(earlier_map(earlier), T_new_start * earlier.T_frame_start.inverse(), edges, state);
+    // The steps since the earlier frame, each turned into the new frame's axes.
+    Eigen::Matrix3d translation_covariance = step_covariance;
+    for (std::size_t k = 1; k < past_.size(); ++k) {
+      const Eigen::Matrix3d R = (T_new_start * past_[k].T_frame_start.inverse()).linear();
+      translation_covariance += R * past_[k].step_covariance * R.transpose();
+    }
+    temporal_update(earlier_map(earlier), T_new_start * earlier.T_frame_start.inverse(), translation_covariance, edges,
+                    state);
   }
   r.ms.temporal = ms_since(t0);
 
@@ -452,6 +483,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   now.strong = left_edges_.strong;
   now.device_tag = left_edges_.device_tag;
   now.T_frame_start = T_new_start;
+  now.step_covariance = step_covariance;
   past_.push_back(std::move(now));
   previous_t_ = frame.t;
   have_previous_ = true;

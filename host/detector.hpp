@@ -130,7 +130,9 @@ class Detector {
  private:
   void stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state);
   // Epipolar search from the new edges into an earlier frame's edge map.
-  void temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& T_new_earlier, std::vector<DetectedEdge>& edges,
+  // translation_covariance: of T_new_earlier's translation (m^2, new axes).
+  void temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& T_new_earlier,
+                       const Eigen::Matrix3d& translation_covariance, std::vector<DetectedEdge>& edges,
                        std::vector<InverseDepth>& state);
 
   DetectorConfig config_;
@@ -162,6 +164,8 @@ class Detector {
     int strong = 0;
     std::uint64_t device_tag = 0;
     Eigen::Isometry3d T_frame_start = Eigen::Isometry3d::Identity();
+    // m^2: of the translation of the step into this frame (its own axes), as tracking knew it.
+    Eigen::Matrix3d step_covariance = Eigen::Matrix3d::Zero();
   };
   std::deque<PastFrame> past_;
   std::int64_t frame_number_ = 0;

@@ -28,6 +28,13 @@ struct Propagated {
 Propagated propagate(const Eigen::Vector2d& pixel, const InverseDepth& d, const Eigen::Isometry3d& T_new_current,
                      const RectifiedGeometry& g, double process_sigma);
 
+// px^2: how far across an edge (unit normal `normal`) the point X = a + rho b
+// of another view lands from where it would, when the translation b between
+// the views is known to covariance `b_covariance`: rho dpi/dX db, first order.
+// A near point, far from the image centre, moves most.
+double landing_variance_px2(const Eigen::Vector3d& X, double rho, const Eigen::Vector2d& normal,
+                            const Eigen::Matrix3d& b_covariance, const RectifiedGeometry& g);
+
 // The Kalman update of a scalar state with a direct measurement of it.
 InverseDepth fuse(const InverseDepth& prior, double measurement, double measurement_variance);
 

@@ -55,3 +55,26 @@ TEST(InverseDepth, DisparityConversionsFollowUEqualsBfd) {
   EXPECT_NEAR(disparity_of(0.5, mono), 250.0, 1e-12);
   EXPECT_NEAR(mono.disparity_to_depth(250.0), 2.0, 1e-12);
 }
+
+TEST(InverseDepth, LandingVarianceIsTheFirstOrderSpreadOfTheProjection) {
+  // Against finite differences of the projection of a + rho b along the normal.
+  const RectifiedGeometry g = test::vga_geometry();
+  const Eigen::Vector3d a(-0.2, 0.3, 1.0), b(0.01, -0.004, -0.03);
+  const double rho = 1.6;
+  const Eigen::Vector2d normal = Eigen::Vector2d(0.3, 0.9).normalized();
+  const auto across = [&](const Eigen::Vector3d& bb) {
+    const Eigen::Vector3d X = a + rho * bb;
+    return normal.dot(Eigen::Vector2d(g.fx * X.x() / X.z() + g.cx, g.fy * X.y() / X.z() + g.cy));
+  };
+  Eigen::RowVector3d J;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d h = 1e-7 * Eigen::Vector3d::Unit(k);
+    J(k) = (across(b + h) - across(b - h)) / 2e-7;
+  }
+  Eigen::Matrix3d cov;
+  cov << 4e-6, 1e-6, -2e-6, 1e-6, 9e-6, 0.5e-6, -2e-6, 0.5e-6, 2.5e-5;
+  const double expected = J * cov * J.transpose();
+  EXPECT_NEAR(landing_variance_px2(a + rho * b, rho, normal, cov, g), expected, 1e-6 * expected);
+  // A point at infinity does not move with the translation.
+  EXPECT_EQ(landing_variance_px2(a, 0.0, normal, cov, g), 0.0);
+}
