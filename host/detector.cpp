@@ -101,7 +101,7 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
   // not. A temporal depth scales with it, and the tracker takes its steps
   // from those depths: left out, a step tracked short makes the depths near
   // and those depths the next steps short, frame after frame (RESULTS.md,
-  // motion: the floor 4 % near, the path 4.6 % short). So each match's
+  // motion: a catenary's floor 4 % near, its path 4.6 % short). So each match's
   // position counts that length's variance too. Only the length: the
   // translation's whole covariance, counted as independent from edge to
   // edge, blurred the near obstacles' depths (hit rate 0.965 -> 0.937).
@@ -165,6 +165,7 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
     const double depth_term = s.a.z() + rho * s.b.z();
     const double dt_drho = (Q * s.a.z() - P * s.b.z()) / (depth_term * depth_term);
     if (!(std::abs(dt_drho) > 1e-9)) continue;
+    // The length's share moves the edge across itself: the aperture factor makes that a shift along the line.
     const Eigen::Vector2d normal = Eigen::Vector2d(edges[i].gx, edges[i].gy).normalized();
     const double length_px2 = landing_variance_px2(s.a + rho * s.b, rho, normal, length_covariance, g);
     const double var = (r.variance + quantisation + length_px2) *
