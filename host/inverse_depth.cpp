@@ -24,9 +24,7 @@ Propagated propagate(const Eigen::Vector2d& pixel, const InverseDepth& d, const 
 
 double landing_variance_px2(const Eigen::Vector3d& X, double rho, const Eigen::Vector2d& normal,
                             const Eigen::Matrix3d& b_covariance, const RectifiedGeometry& g) {
-  // The normal's row of dpi/dX.
-  const Eigen::Vector3d j(normal.x() * g.fx / X.z(), normal.y() * g.fy / X.z(),
-                          -(normal.x() * g.fx * X.x() + normal.y() * g.fy * X.y()) / (X.z() * X.z()));
+  const Eigen::Vector3d j = g.projection_jacobian(X).transpose() * normal;
   return rho * rho * j.dot(b_covariance * j);
 }
 

@@ -61,8 +61,7 @@ void add_edges(const TrackedEdge* begin, const TrackedEdge* end, const EdgeMap& 
     const Eigen::Vector2d normal = Eigen::Vector2d(q.gx, q.gy).normalized();
     const double r = (Eigen::Vector2d(u, v) - Eigen::Vector2d(q.sx, q.sy)).dot(normal);
     // Jacobian of the projection, and of the point under a left perturbation (dw, dv).
-    Eigen::Matrix<double, 2, 3> Jp;
-    Jp << g.fx / X.z(), 0, -g.fx * X.x() / (X.z() * X.z()), 0, g.fy / X.z(), -g.fy * X.y() / (X.z() * X.z());
+    const Eigen::Matrix<double, 2, 3> Jp = g.projection_jacobian(X);
     Eigen::Matrix<double, 3, 6> Jx;
     Jx << -skew(X), Eigen::Matrix3d::Identity();
     const Eigen::Matrix<double, 1, 6> J = normal.transpose() * Jp * Jx;

@@ -39,6 +39,12 @@ struct RectifiedGeometry {
   Eigen::Vector3d back_project(double x, double y, double z) const {
     return {(x - cx) * z / fx, (y - cy) * z / fy, z};
   }
+  // d(pixel) / dX of the projection of a point X of the camera frame.
+  Eigen::Matrix<double, 2, 3> projection_jacobian(const Eigen::Vector3d& X) const {
+    Eigen::Matrix<double, 2, 3> J;
+    J << fx / X.z(), 0, -fx * X.x() / (X.z() * X.z()), 0, fy / X.z(), -fy * X.y() / (X.z() * X.z());
+    return J;
+  }
 };
 
 struct ImuSample {
