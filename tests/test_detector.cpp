@@ -154,6 +154,31 @@ TEST(Detector, ConfirmedEdgesCarryThePoseAndTheRestFillIn) {
   EXPECT_LT(confirmed["step_translation_error_share"].get<double>(), all["step_translation_error_share"].get<double>());
 }
 
+TEST(Detector, SummaryGivesThePriorsAloneDriftBesideTheTracked) {
+  // summary.json's prior_end_drift_share is the drift of odometry and the
+  // gyro alone: a run whose tracker holds every prior has it as its own
+  // drift, and the tracker's settings do not move it.
+  const Sequence seq = Sequence::open(pole_sequence());
+  const auto motion = [&](const cli::RunOptions& o, const std::string& name) {
+    const fs::path out = test::scratch(name);
+    cli::run_detector(seq, out, o);
+    std::ifstream in(out / "summary.json");
+    return nlohmann::json::parse(in)["motion"];
+  };
+  cli::RunOptions held;
+  TrackerParams& t = held.config.tracker;
+  t.learn_gyro_bias = 0, t.gyro_bias_sigma = 0;
+  t.gyro_rotation_sigma = t.prior_rotation_sigma = 1e-7;
+  t.prior_translation_sigma = t.prior_along_track_sigma = t.guess_translation_sigma = 1e-6;
+  const auto tracked = motion({}, "det_prior_drift_tracked"), priors = motion(held, "det_prior_drift_held");
+  const double alone = priors["prior_end_drift_share"].get<double>();
+  std::printf("end drift: tracked %.4f, priors alone %.4f\n", tracked["end_drift_share"].get<double>(), alone);
+  EXPECT_GT(alone, 0.0);
+  EXPECT_NEAR(priors["end_drift_share"].get<double>(), alone, 1e-6);
+  EXPECT_EQ(tracked["prior_end_drift_share"].get<double>(), alone);
+  EXPECT_EQ(tracked["prior_steps_without_odometry"].get<int>(), priors["prior_steps_without_odometry"].get<int>());
+}
+
 TEST(Detector, FollowsAnApproachingPoleNearerThanTheNewEdgesRange) {
   // The pole comes to 0.64 m; at 320x240 a new edge's row search ends at
   // 32 px, 0.94 m on this rig. Its pixels beyond that keep their depth from

@@ -30,12 +30,19 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
   std::size_t next_sonar = 0;
   std::optional<Timestamp> previous;
   // Motion against the ground truth, when the sequence has one: per-step
-  // translation error, and the drift of the chained poses at the end.
+  // translation error, and the drift of the chained poses at the end. Beside
+  // it the same drift of the priors alone (odometry with the gyro's raw
+  // rotation): whether the edges made the motion better or worse. A step
+  // without odometry takes what it lacks from the previous step, as the
+  // detector's constant velocity does.
   std::vector<PoseSample> truth;
   for (const auto& g_state : seq.ground_truth()) truth.push_back({g_state.t, g_state.T_world_body});
   double step_error = 0, travelled = 0;
   int steps = 0;
   Eigen::Isometry3d chained = Eigen::Isometry3d::Identity(), chained_truth = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d chained_prior = Eigen::Isometry3d::Identity(), last_prior_step = Eigen::Isometry3d::Identity();
+  double last_prior_dt = 0;
+  int prior_steps_filled = 0;
   FrameResult r;  // reused: its edge buffer is kept from frame to frame
   for (std::size_t i = 0; i < seq.frame_count(); ++i) {
     const auto frame = seq.load(i);
@@ -58,6 +65,17 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
         travelled += gt.translation().norm();
         chained = r.T_new_previous * chained;
         chained_truth = gt * chained_truth;
+        const double dt = (frame->t - *previous) * 1e-9;
+        Eigen::Isometry3d step = in.prior ? in.prior->T_new_current : Eigen::Isometry3d::Identity();
+        if (!in.prior || !in.prior->metric()) {
+          const Eigen::Isometry3d guess =
+              last_prior_dt > 0 ? scale_motion(last_prior_step, dt / last_prior_dt) : Eigen::Isometry3d::Identity();
+          if (!in.prior || !in.prior->gyro) step.linear() = guess.linear();
+          step.translation() = guess.translation();
+          ++prior_steps_filled;
+        }
+        chained_prior = step * chained_prior;
+        last_prior_step = step, last_prior_dt = dt;
         ++steps;
       }
     }
@@ -96,6 +114,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
   // In the first frame's camera axes (x right, y down, z forward): whether it is along the track or across it.
   const Eigen::Vector3d end_error = chained.inverse().translation() - chained_truth.inverse().translation();
   const double end_drift = end_error.norm();
+  const double prior_end_drift = (chained_prior.inverse().translation() - chained_truth.inverse().translation()).norm();
   writer.write_summary({
       {"method", "thinobs"},
       {"mode", opt.config.mode == Mode::stereo ? "stereo" : "mono"},
@@ -121,7 +140,9 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
                               {"step_translation_error_share", step_error / travelled},
                               {"end_drift_m", end_drift},
                               {"end_error_xyz_m", {end_error.x(), end_error.y(), end_error.z()}},
-                              {"end_drift_share", end_drift / travelled}}
+                              {"end_drift_share", end_drift / travelled},
+                              {"prior_end_drift_share", prior_end_drift / travelled},
+                              {"prior_steps_without_odometry", prior_steps_filled}}
              : nlohmann::json(nullptr)},
       {"volume", volume_json(opt.config.volume, volume_source)},
   });
