@@ -278,15 +278,9 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   bool propagate_depths = false;
   if (have_previous_) {
     const double dt = (frame.t - previous_t_) * 1e-9;
-    // What the prior does not measure comes from constant velocity: all of it
-    // without a prior, the translation with a gyro-only one.
-    const Eigen::Isometry3d constant_velocity =
-        last_dt_ > 0 ? scale_motion(last_motion_, dt / last_dt_) : Eigen::Isometry3d::Identity();
-    MotionPrior prior = frame.prior.value_or(MotionPrior{});
-    if (prior.source == MotionPrior::Source::constant_velocity) prior.T_new_current = constant_velocity;
-    if (prior.source == MotionPrior::Source::gyro) prior.T_new_current.translation() = constant_velocity.translation();
-    const MotionPrior raw_prior = prior;
-    prior = gyro_bias_.corrected(raw_prior, dt);  // the gyro's bias, as far as tracking has seen it, taken out
+    // What the prior does not measure comes from the motion tracked last.
+    const MotionPrior raw_prior = completed_prior(frame.prior, last_motion_, last_dt_, dt);
+    MotionPrior prior = gyro_bias_.corrected(raw_prior, dt);  // the gyro's bias, as far as tracking has seen it, taken out
     std::vector<TrackedEdge>& tracked = tracked_;
     tracked.clear();
     // Only edges whose depth is known carry the pose: a guessed depth biases the

@@ -51,6 +51,16 @@ Eigen::Isometry3d scale_motion(const Eigen::Isometry3d& T, double s) {
   return out;
 }
 
+MotionPrior completed_prior(const std::optional<MotionPrior>& prior, const Eigen::Isometry3d& last_motion,
+                            double last_dt, double dt) {
+  const Eigen::Isometry3d constant_velocity =
+      last_dt > 0 ? scale_motion(last_motion, dt / last_dt) : Eigen::Isometry3d::Identity();
+  MotionPrior p = prior.value_or(MotionPrior{});
+  if (p.source == MotionPrior::Source::constant_velocity) p.T_new_current = constant_velocity;
+  if (p.source == MotionPrior::Source::gyro) p.T_new_current.translation() = constant_velocity.translation();
+  return p;
+}
+
 MotionPriorSource::MotionPriorSource(const Eigen::Isometry3d& T_B_C, std::vector<PoseSample> odometry,
                                      std::vector<ImuSample> imu, const Eigen::Isometry3d& imu_T_BS)
     : T_B_C_(T_B_C), T_C_B_(T_B_C.inverse()), odometry_(std::move(odometry)), imu_(std::move(imu)),

@@ -53,6 +53,12 @@ struct MotionPrior {
   bool metric() const { return source == Source::odometry; }
 };
 
+// The prior with what it does not measure taken from constant velocity: the
+// previous step's motion (over last_dt seconds; 0: none yet) scaled to this
+// step's dt. All of it without a prior, the translation of a gyro-only one.
+MotionPrior completed_prior(const std::optional<MotionPrior>& prior, const Eigen::Isometry3d& last_motion,
+                            double last_dt, double dt);
+
 class MotionPriorSource {
  public:
   // T_B_C: body <- rectified left camera; imu_T_BS: body <- IMU sensor.

@@ -157,7 +157,8 @@ TEST(Detector, ConfirmedEdgesCarryThePoseAndTheRestFillIn) {
 TEST(Detector, SummaryGivesThePriorsAloneDriftBesideTheTracked) {
   // summary.json's prior_end_drift_share is the drift of odometry and the
   // gyro alone: a run whose tracker holds every prior has it as its own
-  // drift, and the tracker's settings do not move it.
+  // drift, and the tracker's settings do not move it. (The sequence's last
+  // step has no odometry: the two fill it the same way, by completed_prior.)
   const Sequence seq = Sequence::open(pole_sequence());
   const auto motion = [&](const cli::RunOptions& o, const std::string& name) {
     const fs::path out = test::scratch(name);

@@ -86,3 +86,23 @@ TEST(MotionPrior, ConstantVelocityScalesTheLastMotion) {
   EXPECT_TRUE(cv.translation().isApprox(Eigen::Vector3d(0, 0, -0.04)));
   EXPECT_NEAR(Eigen::AngleAxisd(cv.linear()).angle(), 0.02, 1e-12);
 }
+
+TEST(MotionPrior, CompletedPriorTakesWhatItLacksFromTheLastMotion) {
+  Eigen::Isometry3d last = Eigen::Isometry3d::Identity();  // over 0.05 s
+  last.translation() = Eigen::Vector3d(0, 0, -0.02);
+  last.linear() = Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Isometry3d twice = scale_motion(last, 2);
+  EXPECT_TRUE(completed_prior(std::nullopt, last, 0.05, 0.1).T_new_current.isApprox(twice));
+  EXPECT_TRUE(completed_prior(std::nullopt, last, 0, 0.1).T_new_current.isApprox(Eigen::Isometry3d::Identity()));
+  MotionPrior gyro;
+  gyro.source = MotionPrior::Source::gyro;
+  gyro.gyro = true;
+  gyro.T_new_current.linear() = Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const MotionPrior g = completed_prior(gyro, last, 0.05, 0.1);
+  EXPECT_TRUE(g.T_new_current.linear().isApprox(gyro.T_new_current.linear()));  // the gyro's rotation kept
+  EXPECT_TRUE(g.T_new_current.translation().isApprox(twice.translation()));
+  MotionPrior odometry = gyro;
+  odometry.source = MotionPrior::Source::odometry;
+  odometry.T_new_current.translation() = Eigen::Vector3d(0.001, 0, -0.03);
+  EXPECT_TRUE(completed_prior(odometry, last, 0.05, 0.1).T_new_current.isApprox(odometry.T_new_current));
+}

@@ -33,8 +33,8 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
   // translation error, and the drift of the chained poses at the end. Beside
   // it the same drift of the priors alone (odometry with the gyro's raw
   // rotation): whether the edges made the motion better or worse. A step
-  // without odometry takes what it lacks from the previous step, as the
-  // detector's constant velocity does.
+  // without odometry takes what it lacks from the previous prior step
+  // (completed_prior, as the detector does from its tracked one).
   std::vector<PoseSample> truth;
   for (const auto& g_state : seq.ground_truth()) truth.push_back({g_state.t, g_state.T_world_body});
   double step_error = 0, travelled = 0;
@@ -66,16 +66,10 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
         chained = r.T_new_previous * chained;
         chained_truth = gt * chained_truth;
         const double dt = (frame->t - *previous) * 1e-9;
-        Eigen::Isometry3d step = in.prior ? in.prior->T_new_current : Eigen::Isometry3d::Identity();
-        if (!in.prior || !in.prior->metric()) {
-          const Eigen::Isometry3d guess =
-              last_prior_dt > 0 ? scale_motion(last_prior_step, dt / last_prior_dt) : Eigen::Isometry3d::Identity();
-          if (!in.prior || !in.prior->gyro) step.linear() = guess.linear();
-          step.translation() = guess.translation();
-          ++prior_steps_filled;
-        }
-        chained_prior = step * chained_prior;
-        last_prior_step = step, last_prior_dt = dt;
+        last_prior_step = completed_prior(in.prior, last_prior_step, last_prior_dt, dt).T_new_current;
+        last_prior_dt = dt;
+        chained_prior = last_prior_step * chained_prior;
+        if (!in.prior || !in.prior->metric()) ++prior_steps_filled;
         ++steps;
       }
     }
