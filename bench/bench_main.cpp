@@ -119,8 +119,10 @@ void BM_Detector(benchmark::State& state, const std::string& backend, bool profi
     in.t = t += 50'000'000;
     in.left = frames[i].left;
     if (config.mode == Mode::stereo) in.right = frames[i].right;
-    if (config.mode == Mode::mono)
-      in.prior = MotionPrior{MotionPrior::Source::odometry, frames[i].T_world_left.inverse() * frames[previous].T_world_left};
+    if (config.mode == Mode::mono) {
+      in.prior.emplace().source = MotionPrior::Source::odometry;
+      in.prior->T_new_current = frames[i].T_world_left.inverse() * frames[previous].T_world_left;
+    }
     det.process(in, r);
     previous = i;
   };

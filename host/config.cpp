@@ -43,6 +43,10 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"tracker", "learn_gyro_bias", &c.tracker.learn_gyro_bias, "1: learn the gyro's bias from tracking and take it out; 0: the gyro as it is"},
       {"tracker", "gyro_bias_sigma", &c.tracker.gyro_bias_sigma, "rad/s: the gyro's bias expected before any frame is tracked"},
       {"tracker", "gyro_bias_walk", &c.tracker.gyro_bias_walk, "rad/s per sqrt(s): how fast the gyro's bias wanders"},
+      {"tracker", "gravity_tilt_sigma", &c.tracker.gravity_tilt_sigma, "rad: noise of the accelerometer's up a frame, the wheels' acceleration out (0: gravity not used)"},
+      {"tracker", "accel_tilt_sigma", &c.tracker.accel_tilt_sigma, "rad: the accelerometer's own tilt expected (its bias over g)"},
+      {"tracker", "edge_pull_sigma", &c.tracker.edge_pull_sigma, "rad/s: a pull of the edges on pitch and roll that lasts, told from the bias by gravity"},
+      {"tracker", "edge_pull_time", &c.tracker.edge_pull_time, "s: how long such a pull lasts"},
       {"tracker", "prior_translation_sigma", &c.tracker.prior_translation_sigma, "m: noise of odometry's translation across its step (lambda_v)"},
       {"tracker", "prior_along_track_sigma", &c.tracker.prior_along_track_sigma, "m: and along its step (wheel radius, slip: the edges measure it)"},
       {"tracker", "depth_noise_correction", &c.tracker.depth_noise_correction, "1: the depths' noise taken out of the tracked translation (no shortening); 0: not"},
@@ -153,6 +157,9 @@ bool load_config(const std::filesystem::path& file, DetectorConfig& config) {
         (k.learn_gyro_bias == 0 || k.learn_gyro_bias == 1)))
     throw InputError::at(file, 0,
                          "tracker needs gyro_rotation_sigma > 0, gyro_bias_sigma >= 0, gyro_bias_walk >= 0 and learn_gyro_bias 0 or 1");
+  if (!(k.gravity_tilt_sigma >= 0 && k.accel_tilt_sigma >= 0 && k.edge_pull_sigma >= 0 && k.edge_pull_time >= 0))
+    throw InputError::at(file, 0,
+                         "tracker needs gravity_tilt_sigma, accel_tilt_sigma, edge_pull_sigma and edge_pull_time >= 0");
   return volume;
 }
 

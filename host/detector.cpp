@@ -316,6 +316,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
       // switched off by mono.track_sigma 0): the metric prior is the motion.
       T = prior.T_new_current;
       propagate_depths = true;
+      gyro_bias_.update(raw_prior, dt, nullptr);
     } else {
       TrackerParams params = config_.tracker;
       if (config_.mode == Mode::mono) {
@@ -329,7 +330,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
       T = tr.lost ? prior.T_new_current : tr.T_new_current;
       if (!tr.lost) step_covariance = tr.covariance.bottomRightCorner<3, 3>();
       propagate_depths = !tr.lost || config_.mode == Mode::mono;
-      gyro_bias_.update(raw_prior, dt, tr);
+      gyro_bias_.update(raw_prior, dt, &tr);
     }
     last_motion_ = T;
     last_dt_ = dt;

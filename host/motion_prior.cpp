@@ -51,6 +51,28 @@ Eigen::Isometry3d scale_motion(const Eigen::Isometry3d& T, double s) {
   return out;
 }
 
+std::optional<Eigen::Vector3d> gravity_up(const std::vector<ImuSample>& imu, const Eigen::Matrix3d& R_body_imu,
+                                          const std::vector<PoseSample>& odometry, Timestamp t, Timestamp dt) {
+  const auto before = interpolate_pose(odometry, t - dt), now = interpolate_pose(odometry, t),
+             after = interpolate_pose(odometry, t + dt);
+  if (!before || !now || !after || dt <= 0) return std::nullopt;
+  const auto first = std::lower_bound(imu.begin(), imu.end(), t - dt / 2,
+                                      [](const ImuSample& s, Timestamp v) { return s.t < v; });
+  Eigen::Vector3d f = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (auto it = first; it != imu.end() && it->t <= t + dt / 2; ++it, ++n) f += it->accel;
+  if (n == 0 || first == imu.begin() || imu.back().t < t + dt / 2) return std::nullopt;
+  // The mean acceleration over [t - dt/2, t + dt/2]: the change of the mean
+  // velocities over the halves' neighbouring frames.
+  const double s = dt * 1e-9;
+  const Eigen::Vector3d a_odom =
+      (after->translation() - 2 * now->translation() + before->translation()) / (s * s);
+  const Eigen::Vector3d up = R_body_imu * f / n - now->linear().transpose() * a_odom;
+  constexpr double kGravity = 9.81;  // m/s^2
+  if (std::abs(up.norm() - kGravity) > 0.5 * kGravity) return std::nullopt;
+  return up.normalized();
+}
+
 MotionPrior completed_prior(const std::optional<MotionPrior>& prior, const Eigen::Isometry3d& last_motion,
                             double last_dt, double dt) {
   const Eigen::Isometry3d constant_velocity =
@@ -70,6 +92,8 @@ MotionPrior MotionPriorSource::between(Timestamp current, Timestamp next) const 
   MotionPrior p;
   const auto o0 = interpolate_pose(odometry_, current), o1 = interpolate_pose(odometry_, next);
   const auto R_gyro = integrate_gyro(imu_, R_body_imu_, current, next);
+  if (const auto up = gravity_up(imu_, R_body_imu_, odometry_, current, next - current))
+    p.up_current = T_C_B_.linear() * *up;
   if (o0 && o1) {
     Eigen::Isometry3d T_b0_b1 = o0->inverse() * *o1;
     // A wheeled robot's odometry is planar (or its pitch and roll smoothed by a

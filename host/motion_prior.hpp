@@ -50,8 +50,22 @@ struct MotionPrior {
   // rad: its rotation's noise where it is known better than TrackerParams'
   // prior_rotation_sigma (a gyro's, its bias taken out: GyroBias); 0: not.
   double rotation_sigma = 0;
+  // The up direction (against gravity) at the current frame, in its camera
+  // frame: the accelerometer's mean specific force over the frame's time
+  // around it, less the acceleration odometry measured (a robot's speeding up
+  // tilts the specific force by a / g: 10 mrad at 0.1 m/s^2). Absent without
+  // both, or where it is not gravity's size.
+  std::optional<Eigen::Vector3d> up_current;
   bool metric() const { return source == Source::odometry; }
 };
+
+// The up direction in the body frame at t: imu0's mean specific force over
+// [t - dt/2, t + dt/2] less odometry's acceleration over the same time (its
+// positions at t - dt, t and t + dt); nullopt where either does not cover it
+// or the rest is not within half of gravity (a vertical jolt changes its size,
+// not its direction; a specific force in g, or a falling robot, is not gravity).
+std::optional<Eigen::Vector3d> gravity_up(const std::vector<ImuSample>& imu, const Eigen::Matrix3d& R_body_imu,
+                                          const std::vector<PoseSample>& odometry, Timestamp t, Timestamp dt);
 
 // The prior with what it does not measure taken from constant velocity: the
 // previous step's motion (over last_dt seconds; 0: none yet) scaled to this

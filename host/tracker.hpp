@@ -49,6 +49,20 @@ struct TrackerParams {
   // bias instability is 1e-4 to 1e-3 rad/s over minutes. It keeps the
   // estimate following rather than frozen.
   double gyro_bias_walk = 0.0005;
+  // Gravity as the reference for pitch and roll (GyroBias), where the priors
+  // bring an up direction (imu0's accelerometer with odom0's acceleration
+  // taken out). rad: its noise a frame: the accelerometer's noise, vibration
+  // and what the wheels' acceleration misses (1-5 mrad on the standard set);
+  // 0: gravity not used.
+  double gravity_tilt_sigma = 0.005;
+  // rad: the accelerometer's own tilt off gravity (its bias over g: 0.1 m/s^2
+  // is 10 mrad), learnt as the robot turns.
+  double accel_tilt_sigma = 0.02;
+  // rad/s: how far the edges may pull the rotation the same way frame after
+  // frame (a view of the floor alone pulls the pitch by 0.015 rad/s on
+  // white_wall), and s: for how long such a pull lasts.
+  double edge_pull_sigma = 0.01;
+  double edge_pull_time = 2;
   // Noise of odometry's translation over a frame. Wheels measure the step's
   // length worst (their radius, slip: a scale error of a few % that lasts the
   // run), so along the step it is left loose for the edges to measure

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "host/gyro_bias.hpp"
 
@@ -46,12 +47,120 @@ double run(GyroBias& g, const Eigen::Vector3d& bias, int frames, double edge_sig
     const MotionPrior raw = gyro_prior(true_rotation(k), bias);
     const TrackResult t = tracked_from(g.corrected(raw, kDt), g.rotation_sigma(kDt), true_rotation(k), edge_sigma);
     error = angle(t.T_new_current.linear() * true_rotation(k).transpose());
-    g.update(raw, kDt, t);
+    g.update(raw, kDt, &t);
   }
   return error;
 }
 
+// A run with the priors' up direction (GyroBias's gravity), camera frame.
+struct GravityRun {
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();        // the gyro's, rad/s
+  Eigen::Vector3d edge_pull = Eigen::Vector3d::Zero();   // where the edges put the rotation, rad/s off the truth
+  Eigen::Vector3d accel_tilt = Eigen::Vector3d::Zero();  // the accelerometer's up off the true one, rad
+  double turn_rate = 0;                                  // rad/s about the up direction
+  bool gravity = true, tracked = true;
+};
+
+const Eigen::Vector3d kUp = Eigen::Vector3d(0.05, -1, 0.02).normalized();  // camera y is down
+
+// Runs `frames` frames of r: a turn about the up direction, and a shake of
+// 2 mrad a frame about the other axes (bumps); the edges and the
+// accelerometer err by about 1 mrad a frame.
+void run_with_gravity(GyroBias& g, const GravityRun& r, int frames) {
+  unsigned state = 777;
+  const auto noise = [&](double sigma) {  // deterministic, uniform with this sigma
+    Eigen::Vector3d v;
+    for (int i = 0; i < 3; ++i) {
+      state = state * 1664525u + 1013904223u;
+      v[i] = std::sqrt(3.0) * sigma * ((state >> 8) / double(1 << 23) - 1);
+    }
+    return v;
+  };
+  Eigen::Vector3d up = kUp;  // the true one
+  for (int k = 0; k < frames; ++k) {
+    const Eigen::Matrix3d truth =
+        exp_rotation(r.turn_rate * kDt * up + 0.002 * Eigen::Vector3d(std::sin(0.9 * k), 0, std::cos(0.7 * k)));
+    MotionPrior raw = gyro_prior(truth, r.bias);
+    if (r.gravity) raw.up_current = exp_rotation(r.accel_tilt + noise(1e-3)) * up;
+    const MotionPrior used = g.corrected(raw, kDt);
+    const TrackResult t =
+        tracked_from(used, used.rotation_sigma, truth, 9e-4, r.edge_pull * kDt + noise(9e-4));
+    g.update(raw, kDt, r.tracked ? &t : nullptr);
+    up = truth * up;
+  }
+}
+
+// The rate error's part about the axes gravity sees, and about the up direction.
+Eigen::Vector3d tilt_part(const Eigen::Vector3d& v) { return v - kUp * kUp.dot(v); }
+
 }  // namespace
+
+TEST(GyroBias, GravityTellsTheEdgesPullFromABias) {
+  // white_wall: the floor's edges alone pull the pitch by 0.015 rad/s frame
+  // after frame, and the gyro has no bias. Without gravity the pull is learnt
+  // as one; with it, the carried up direction stays on the accelerometer's,
+  // and the pull is the edges'.
+  GravityRun r;
+  r.edge_pull = Eigen::Vector3d(-0.015, 0, 0);
+  r.turn_rate = 0.1;
+  GyroBias with{TrackerParams{}};
+  run_with_gravity(with, r, 90);
+  r.gravity = false;
+  GyroBias without{TrackerParams{}};
+  run_with_gravity(without, r, 90);
+  EXPECT_LT(without.rate_error().x(), -0.008) << without.rate_error().transpose();
+  EXPECT_LT(std::abs(with.rate_error().x()), 0.003) << with.rate_error().transpose();
+  EXPECT_LT(with.edge_pull().x(), -0.008) << with.edge_pull().transpose();
+}
+
+TEST(GyroBias, GravityConfirmsABiasTheEdgesShow) {
+  // A pitch and roll bias the edges see too. In the first frames the edges'
+  // pull takes a part of it (half a second in: 8.7 mrad/s left against 5.5
+  // without gravity); after two seconds gravity has told them apart, and less
+  // is left than the edges alone leave.
+  GravityRun r;
+  r.bias = Eigen::Vector3d(0.01, 0, -0.008);
+  r.turn_rate = 0.1;
+  GyroBias g{TrackerParams{}};
+  run_with_gravity(g, r, 40);
+  GravityRun no_gravity = r;
+  no_gravity.gravity = false;
+  GyroBias edges_alone{TrackerParams{}};
+  run_with_gravity(edges_alone, no_gravity, 40);
+  EXPECT_LT((g.rate_error() + r.bias).norm(), 0.003) << g.rate_error().transpose();
+  EXPECT_LT((g.rate_error() + r.bias).norm(), 0.6 * (edges_alone.rate_error() + r.bias).norm());
+}
+
+TEST(GyroBias, GravityAloneLearnsThePitchAndRollBias) {
+  // No frame tracked (mono without a map): gravity still learns the two axes
+  // it sees, over seconds, and leaves the turn about up alone.
+  GravityRun r;
+  r.bias = Eigen::Vector3d(0.01, 0.004, -0.01);
+  r.tracked = false;
+  GyroBias g{TrackerParams{}};
+  run_with_gravity(g, r, 200);
+  EXPECT_LT(tilt_part(g.rate_error() + r.bias).norm(), 0.002) << g.rate_error().transpose();
+  EXPECT_LT(std::abs(kUp.dot(g.rate_error())), 0.001) << g.rate_error().transpose();
+}
+
+TEST(GyroBias, AnAccelerometersOwnTiltIsNotTakenForABias) {
+  // The accelerometer's up is 15 mrad off the true one (its bias), fixed in
+  // the camera, while the robot turns about up: the gyro-carried up, started
+  // on the accelerometer's, turns its offset around. Learnt as the
+  // accelerometer's tilt, it is not taken for a bias; with no tilt expected of
+  // the accelerometer, it is.
+  GravityRun r;
+  r.accel_tilt = Eigen::Vector3d(0.015, 0, 0);
+  r.turn_rate = 0.5;
+  GyroBias g{TrackerParams{}};
+  run_with_gravity(g, r, 200);
+  TrackerParams untilted;
+  untilted.accel_tilt_sigma = 0;
+  GyroBias h{untilted};
+  run_with_gravity(h, r, 200);
+  EXPECT_LT(tilt_part(g.rate_error()).norm(), 0.0015) << g.rate_error().transpose();
+  EXPECT_GT(tilt_part(h.rate_error()).norm(), 0.004) << h.rate_error().transpose();
+}
 
 TEST(GyroBias, LearnsAConstantBiasAndTakesItOut) {
   const Eigen::Vector3d bias(0.002, -0.003, 0.001);  // rad/s, in the camera frame
@@ -103,7 +212,8 @@ TEST(GyroBias, EdgesThatErrAsTheySayDoNotLoosenThePrior) {
     const MotionPrior raw = gyro_prior(true_rotation(k), Eigen::Vector3d::Zero());
     // Uniform in (-a, a) has sigma a / sqrt(3).
     const Eigen::Vector3d error = std::sqrt(3.0) * edge_sigma * Eigen::Vector3d(uniform(), uniform(), uniform());
-    g.update(raw, kDt, tracked_from(g.corrected(raw, kDt), g.rotation_sigma(kDt), true_rotation(k), edge_sigma, error));
+    const TrackResult t = tracked_from(g.corrected(raw, kDt), g.rotation_sigma(kDt), true_rotation(k), edge_sigma, error);
+    g.update(raw, kDt, &t);
   }
   EXPECT_LT(g.rotation_sigma(kDt), 1.5 * p.gyro_rotation_sigma);
   EXPECT_LT(g.rate_error().norm() * kDt, p.gyro_rotation_sigma);
@@ -136,6 +246,6 @@ TEST(GyroBias, LeavesOtherPriorsAlone) {
   const Eigen::Vector3d before = g.rate_error();
   TrackResult lost;
   lost.lost = true;
-  g.update(gyro_prior(true_rotation(3), Eigen::Vector3d(1, 1, 1)), kDt, lost);
+  g.update(gyro_prior(true_rotation(3), Eigen::Vector3d(1, 1, 1)), kDt, &lost);
   EXPECT_EQ(g.rate_error(), before);
 }

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "fixtures.hpp"
 #include "host/io/sequence.hpp"
 #include "host/motion_prior.hpp"
@@ -105,4 +108,60 @@ TEST(MotionPrior, CompletedPriorTakesWhatItLacksFromTheLastMotion) {
   odometry.source = MotionPrior::Source::odometry;
   odometry.T_new_current.translation() = Eigen::Vector3d(0.001, 0, -0.03);
   EXPECT_TRUE(completed_prior(odometry, last, 0.05, 0.1).T_new_current.isApprox(odometry.T_new_current));
+}
+
+TEST(MotionPrior, UpIsGravityWithTheWheelsAccelerationTakenOut) {
+  // A robot pitched 0.1 rad down, speeding up at 1 m/s^2 along x: its
+  // accelerometer reads R^T (a - g), tilted 0.1 rad (a / g) off the up
+  // direction; odometry's positions give a back.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d a(1, 0, 0), g(0, 0, -9.81);
+  std::vector<PoseSample> odometry;
+  std::vector<ImuSample> imu;
+  for (int k = 0; k <= 400; ++k) {  // 2 s at 200 Hz
+    const double t = k * 0.005;
+    PoseSample p;
+    p.t = static_cast<Timestamp>(k) * 5'000'000;
+    p.T.linear() = R;
+    p.T.translation() = 0.5 * a * t * t;
+    odometry.push_back(p);
+    ImuSample s;
+    s.t = p.t;
+    s.accel = R.transpose() * (a - g);
+    imu.push_back(s);
+  }
+  const Eigen::Vector3d true_up = R.transpose() * Eigen::Vector3d::UnitZ();
+  const auto up = gravity_up(imu, Eigen::Matrix3d::Identity(), odometry, 1'000'000'000, 50'000'000);
+  ASSERT_TRUE(up);
+  EXPECT_LT(std::acos(std::min(1.0, up->dot(true_up))), 1e-6);
+  EXPECT_GT(std::acos(imu[200].accel.normalized().dot(true_up)), 0.09);  // the accelerometer alone
+  // Where odometry or the IMU does not cover the frames around it: none.
+  EXPECT_FALSE(gravity_up(imu, Eigen::Matrix3d::Identity(), odometry, 20'000'000, 50'000'000));
+  EXPECT_FALSE(gravity_up(imu, Eigen::Matrix3d::Identity(), {}, 1'000'000'000, 50'000'000));
+  // A specific force in g rather than m/s^2 is not gravity.
+  for (ImuSample& s : imu) s.accel /= 9.81;
+  EXPECT_FALSE(gravity_up(imu, Eigen::Matrix3d::Identity(), odometry, 1'000'000'000, 50'000'000));
+}
+
+TEST(MotionPrior, OdometryAndImuGiveTheUpDirectionOfEachFrame) {
+  // A generated run (bumps, speed changes, the accelerometer's bias and
+  // noise): the prior's up direction against the truth's, in the camera frame.
+  const Sequence s = Sequence::open(test::generated("branch", 41, 320, 240, 3));
+  const MotionPriorSource src(s.geometry().T_B_C, s.odometry(), s.imu(), s.imu_sensor()->T_BS);
+  std::vector<PoseSample> gt;
+  for (const auto& g : s.ground_truth()) gt.push_back({g.t, g.T_world_body});
+  std::vector<double> errors;
+  for (std::size_t i = 1; i + 1 < s.frame_count(); ++i) {
+    const MotionPrior p = src.between(s.timestamp(i), s.timestamp(i + 1));
+    ASSERT_TRUE(p.up_current) << "frame " << i;
+    const Eigen::Matrix3d R_w_c = interpolate_pose(gt, s.timestamp(i))->linear() * s.geometry().T_B_C.linear();
+    errors.push_back(std::acos(std::min(1.0, p.up_current->dot(R_w_c.transpose() * Eigen::Vector3d::UnitZ()))));
+  }
+  // The first frame has no odometry before it to take its acceleration from.
+  EXPECT_FALSE(src.between(s.timestamp(0), s.timestamp(1)).up_current);
+  std::sort(errors.begin(), errors.end());
+  // The accelerometer's bias (0.05 m/s^2 spread: 5 mrad) and what odometry's
+  // acceleration misses.
+  EXPECT_LT(errors[errors.size() / 2], 0.015);
+  EXPECT_LT(errors.back(), 0.04);
 }
