@@ -9,6 +9,7 @@
 #include <map>
 
 #include "host/detector.hpp"
+#include "host/gyro_bias.hpp"
 #include "host/opencl/backend.hpp"
 #include "tools/baseline/sgbm.hpp"
 #include "tools/synth/render.hpp"
@@ -186,5 +187,25 @@ BENCHMARK_CAPTURE(BM_Detector, opencl_profiled, std::string("opencl"), true)
     ->UseRealTime();
 
 }  // namespace
+
+// One frame of the gyro-bias filter with gravity (host/gyro_bias.cpp), part
+// of the host's tracking time on a robot with odometry and an IMU (the
+// detector runs above have no priors). A robot at rest: every frame's
+// gravity and edge observations agree, and all of them are taken.
+void BM_GyroBiasUpdate(benchmark::State& state) {
+  GyroBias g{TrackerParams{}};
+  MotionPrior raw;
+  raw.source = MotionPrior::Source::odometry;
+  raw.gyro = true;
+  raw.up_current = Eigen::Vector3d(0, -1, 0.01).normalized();
+  TrackResult tracked;
+  tracked.T_new_current = raw.T_new_current;
+  tracked.covariance = 1e-7 * Eigen::Matrix<double, 6, 6>::Identity();
+  for (auto _ : state) {
+    g.update(raw, 0.05, &tracked);
+    benchmark::DoNotOptimize(g.rate_error());
+  }
+}
+BENCHMARK(BM_GyroBiasUpdate)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 BENCHMARK_MAIN();
