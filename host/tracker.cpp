@@ -21,14 +21,22 @@ struct Normal {
   Mat6 H = Mat6::Zero();
   Vec6 b = Vec6::Zero();
   double cost = 0;
+  int counted = 0;  // edges in the term
   int matches = 0;
   double sum_sq = 0;
 };
 
 // The edge term of the normal equations at pose T for edges [begin, end):
-// matches are found anew at every pose.
+// matches are found anew at every pose. Only the edges that land at least
+// a search radius inside the image under the prior count, at every pose:
+// one whose match lies beyond the image's border would find a wrong match
+// (the texture within the radius) under a pose that pulls it back in, and
+// cost less there than unmatched at the true pose. As a robot drives
+// forward the floor's edges leave through the bottom; counted, they pulled
+// the step short by 2.4 % on white_wall (RESULTS.md, motion).
 void add_edges(const TrackedEdge* begin, const TrackedEdge* end, const EdgeMap& new_edges, const DistanceField& field,
-               const RectifiedGeometry& g, const Eigen::Isometry3d& T, const TrackerParams& p, Normal& n) {
+               const RectifiedGeometry& g, const Eigen::Isometry3d& T, const Eigen::Isometry3d& T_prior,
+               const TrackerParams& p, Normal& n) {
   const double radius_sq = p.search_radius_px * p.search_radius_px;
   const double cos_max = cos_deg(p.max_angle_deg);
   const auto huber_cost = [&](double r) {
@@ -37,9 +45,15 @@ void add_edges(const TrackedEdge* begin, const TrackedEdge* end, const EdgeMap& 
   };
   const double unmatched_cost = huber_cost(p.search_radius_px);  // keeps costs of different match sets comparable
   const int W = field.squared.cols, H = field.squared.rows;
+  const double margin = p.search_radius_px;
   for (const TrackedEdge* it = begin; it != end; ++it) {
     const TrackedEdge& e = *it;
     const Eigen::Vector3d m((e.pixel.x() - g.cx) / g.fx, (e.pixel.y() - g.cy) / g.fy, 1.0);
+    const Eigen::Vector3d X0 = T_prior.linear() * m / e.depth.rho + T_prior.translation();
+    if (X0.z() <= 1e-3) continue;
+    const double u0 = g.fx * X0.x() / X0.z() + g.cx, v0 = g.fy * X0.y() / X0.z() + g.cy;
+    if (!(u0 >= margin && v0 >= margin && u0 <= W - 1 - margin && v0 <= H - 1 - margin)) continue;
+    ++n.counted;
     const Eigen::Vector3d X = T.linear() * m / e.depth.rho + T.translation();
     if (X.z() <= 1e-3) {
       n.cost += unmatched_cost;
@@ -120,15 +134,15 @@ Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges
   const std::size_t n_edges = edges.size();
 #pragma omp parallel for schedule(static) if (threads)
   for (int k = 0; k < kParts; ++k)
-    add_edges(edges.data() + n_edges * k / kParts, edges.data() + n_edges * (k + 1) / kParts, new_edges, field, g, T, p,
-              parts[k]);
+    add_edges(edges.data() + n_edges * k / kParts, edges.data() + n_edges * (k + 1) / kParts, new_edges, field, g, T,
+              prior.T_new_current, p, parts[k]);
   Normal n;
   for (const Normal& part : parts) {
     n.H += part.H, n.b += part.b, n.cost += part.cost;
-    n.matches += part.matches, n.sum_sq += part.sum_sq;
+    n.counted += part.counted, n.matches += part.matches, n.sum_sq += part.sum_sq;
   }
-  if (p.effective_edges > 0 && static_cast<int>(edges.size()) > p.effective_edges) {
-    const double share = static_cast<double>(p.effective_edges) / static_cast<double>(edges.size());
+  if (p.effective_edges > 0 && n.counted > p.effective_edges) {
+    const double share = static_cast<double>(p.effective_edges) / static_cast<double>(n.counted);
     n.H *= share, n.b *= share, n.cost *= share;
   }
   // Eq. 2's priors, each weighted by its noise.

@@ -5,6 +5,7 @@
 
 #include <omp.h>
 #include <algorithm>
+#include <functional>
 #include <iostream>
 #include <random>
 
@@ -203,25 +204,22 @@ TEST(Tracker, DenseEdgeMapsDoNotPullTheMotionShort) {
   EXPECT_LT((r.T_new_current.translation() - truth.translation()).norm(), 0.002);
 }
 
-TEST(Tracker, TrueDepthsOnRenderedFramesGiveTheForwardMotion) {
-  // Real edges of rendered 640x480 frames, each given its ground-truth depth:
-  // what is left is the matching's own error (0.978 here, docs/RESULTS.md);
-  // more than 3 % would be a bias.
-  const Sequence seq = Sequence::open(test::generated("pole", 14, 640, 480));
+// Tracks every frame pair of a rendered sequence on its real edges, each
+// given its ground-truth depth, from `prior_of` the pair; the mean tracked
+// translation along the true one, over the true one's length.
+double along_track_on_true_depths(const Sequence& seq, const EdgeParams& edge_params, const TrackerParams& params,
+                                  const std::function<MotionPrior(Timestamp, Timestamp)>& prior_of) {
   const RectifiedGeometry& g = seq.geometry();
   const auto backend = make_backend("ref");
-  const EdgePlan plan = edge_plan(EdgeParams{});
+  const EdgePlan plan = edge_plan(edge_params);
   std::vector<PoseSample> truth;
   for (const auto& s : seq.ground_truth()) truth.push_back({s.t, s.T_world_body});
-  const MotionPriorSource priors(g.T_B_C, seq.odometry(), seq.imu(), seq.imu_sensor()->T_BS);
-  TrackerParams edges_decide;  // the edges alone, every one counted, weak priors
-  edges_decide.effective_edges = 0;
-  edges_decide.prior_rotation_sigma = edges_decide.prior_translation_sigma = 0.01;
   double along = 0;
   int steps = 0;
   for (std::size_t i = 0; i + 1 < seq.frame_count(); ++i) {
     const auto f0 = seq.load(i), f1 = seq.load(i + 1);
-    ASSERT_TRUE(f0 && f1);
+    EXPECT_TRUE(f0 && f1);
+    if (!f0 || !f1) return 0;
     EdgeMap e0, e1;
     DistanceField field;
     backend->edges(f0->left, plan, e0);
@@ -241,13 +239,54 @@ TEST(Tracker, TrueDepthsOnRenderedFramesGiveTheForwardMotion) {
     };
     for (const EdgePixel& e : e0.edges)
       if (smooth_depth(e)) edges.push_back({{double(e.sx), double(e.sy)}, {e.gx, e.gy}, {gt(e.y, e.x) / g.disparity_scale(), 1e-8}});
-    const TrackResult r = track(edges, e1, field, g, priors.between(f0->t, f1->t), edges_decide);
-    ASSERT_FALSE(r.lost) << "frame " << i;
+    const TrackResult r = track(edges, e1, field, g, prior_of(f0->t, f1->t), params);
+    EXPECT_FALSE(r.lost) << "frame " << i;
     const Eigen::Isometry3d T = g.T_B_C.inverse() * interpolate_pose(truth, f1->t)->inverse() * *interpolate_pose(truth, f0->t) * g.T_B_C;
     along += r.T_new_current.translation().dot(T.translation()) / T.translation().squaredNorm();
     ++steps;
   }
-  along /= steps;
-  std::cout << "tracked / true translation along the motion: " << along << " (" << steps << " frame pairs)\n";
+  return along / steps;
+}
+
+TEST(Tracker, TrueDepthsOnRenderedFramesGiveTheForwardMotion) {
+  // Real edges of rendered 640x480 frames, each given its ground-truth depth:
+  // what is left is the matching's own error (0.987 here, 0.993 while the
+  // edges near the border were counted; docs/RESULTS.md);
+  // more than 3 % would be a bias.
+  const Sequence seq = Sequence::open(test::generated("pole", 14, 640, 480));
+  const MotionPriorSource priors(seq.geometry().T_B_C, seq.odometry(), seq.imu(), seq.imu_sensor()->T_BS);
+  TrackerParams edges_decide;  // the edges alone, every one counted, weak priors
+  edges_decide.effective_edges = 0;
+  edges_decide.prior_rotation_sigma = edges_decide.prior_translation_sigma = 0.01;
+  const double along = along_track_on_true_depths(seq, EdgeParams{}, edges_decide,
+                                                  [&](Timestamp a, Timestamp b) { return priors.between(a, b); });
+  std::cout << "tracked / true translation along the motion: " << along << "\n";
   EXPECT_NEAR(along, 1.0, 0.03);
+}
+
+TEST(Tracker, EdgesNearTheBorderDoNotPullTheStepShort) {
+  // white_wall's floor, driven over, on its true depths and rotation: the
+  // edges near the bottom of the image leave the view, or have their
+  // search cut by the border, as the step grows, so their cost falls as it
+  // shortens while the others' is least at the true step (RESULTS.md,
+  // motion). Started from wheels 3 % short, Levenberg-Marquardt refused the
+  // longer steps: 0.990 of the true one with them counted, 0.997 without.
+  // Weak floor edges, as the edge threshold's controller keeps on that floor.
+  const Sequence seq = Sequence::open(test::generated("white_wall", 12, 640, 480));
+  const RectifiedGeometry& g = seq.geometry();
+  std::vector<PoseSample> truth;
+  for (const auto& s : seq.ground_truth()) truth.push_back({s.t, s.T_world_body});
+  EdgeParams weak;
+  weak.high_threshold = 1.5, weak.low_threshold = 0.75;
+  const double along = along_track_on_true_depths(seq, weak, TrackerParams{}, [&](Timestamp a, Timestamp b) {
+    MotionPrior p;  // the true rotation, held as a gyro's; wheels 3 % short
+    p.source = MotionPrior::Source::odometry;
+    p.gyro = true;
+    p.rotation_sigma = TrackerParams{}.gyro_rotation_sigma;
+    p.T_new_current = g.T_B_C.inverse() * interpolate_pose(truth, b)->inverse() * *interpolate_pose(truth, a) * g.T_B_C;
+    p.T_new_current.translation() *= 0.97;
+    return p;
+  });
+  std::cout << "tracked / true translation along the motion: " << along << "\n";
+  EXPECT_NEAR(along, 1.0, 0.005);
 }
