@@ -35,7 +35,7 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"threshold", "min_gain", &c.threshold.min_gain, "the smallest it halves to when the count crosses the target"},
       {"search", "max_angle_deg", &c.search.max_angle_deg, "gradient directions of a match agree within this"},
       {"search", "max_magnitude_ratio", &c.search.max_magnitude_ratio, "gradient magnitudes of a match within this factor"},
-      {"tracker", "search_radius_px", &c.tracker.search_radius_px, "a warped edge matches the nearest new edge within this"},
+      {"tracker", "search_radius_px", &c.tracker.search_radius_px, "a warped edge matches the nearest new edge within this; edges landing within it of the border are not counted"},
       {"tracker", "huber_px", &c.tracker.huber_px, "robust weight: quadratic within, linear beyond"},
       {"tracker", "max_angle_deg", &c.tracker.max_angle_deg, "gradient directions of a tracking match agree within this"},
       {"tracker", "prior_rotation_sigma", &c.tracker.prior_rotation_sigma, "rad: noise of odometry's rotation, no gyro (lambda_w = 1/sigma^2)"},

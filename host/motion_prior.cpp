@@ -56,8 +56,8 @@ std::optional<Eigen::Vector3d> gravity_up(const std::vector<ImuSample>& imu, con
   const auto before = interpolate_pose(odometry, t - dt), now = interpolate_pose(odometry, t),
              after = interpolate_pose(odometry, t + dt);
   if (!before || !now || !after || dt <= 0) return std::nullopt;
-  const auto first = std::lower_bound(imu.begin(), imu.end(), t - dt / 2,
-                                      [](const ImuSample& s, Timestamp v) { return s.t < v; });
+  const auto first =
+      std::lower_bound(imu.begin(), imu.end(), t - dt / 2, [](const ImuSample& s, Timestamp v) { return s.t < v; });
   Eigen::Vector3d f = Eigen::Vector3d::Zero();
   int n = 0;
   for (auto it = first; it != imu.end() && it->t <= t + dt / 2; ++it, ++n) f += it->accel;
@@ -65,8 +65,7 @@ std::optional<Eigen::Vector3d> gravity_up(const std::vector<ImuSample>& imu, con
   // The mean acceleration over [t - dt/2, t + dt/2]: the change of the mean
   // velocities over the halves' neighbouring frames.
   const double s = dt * 1e-9;
-  const Eigen::Vector3d a_odom =
-      (after->translation() - 2 * now->translation() + before->translation()) / (s * s);
+  const Eigen::Vector3d a_odom = (after->translation() - 2 * now->translation() + before->translation()) / (s * s);
   const Eigen::Vector3d up = R_body_imu * f / n - now->linear().transpose() * a_odom;
   constexpr double kGravity = 9.81;  // m/s^2
   if (std::abs(up.norm() - kGravity) > 0.5 * kGravity) return std::nullopt;

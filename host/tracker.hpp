@@ -21,7 +21,10 @@ struct TrackedEdge {
 };
 
 struct TrackerParams {
-  double search_radius_px = 10;    // a warped edge matches the nearest new edge within this distance
+  // px: a warped edge matches the nearest new edge within this distance;
+  // edges that land within it of the image's border under the prior are
+  // not counted (their search is cut by the border).
+  double search_radius_px = 10;
   // Robust weight: quadratic within, linear beyond. About twice a match's
   // noise (matched residuals' rms 0.8-1.1 px, temporal_sigma_px 0.5): edges
   // whose map depth is off pull the step less (RESULTS.md: at 2 px, tracking

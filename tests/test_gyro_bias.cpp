@@ -83,8 +83,7 @@ void run_with_gravity(GyroBias& g, const GravityRun& r, int frames) {
     MotionPrior raw = gyro_prior(truth, r.bias);
     if (r.gravity) raw.up_current = exp_rotation(r.accel_tilt + noise(1e-3)) * up;
     const MotionPrior used = g.corrected(raw, kDt);
-    const TrackResult t =
-        tracked_from(used, used.rotation_sigma, truth, 9e-4, r.edge_pull * kDt + noise(9e-4));
+    const TrackResult t = tracked_from(used, used.rotation_sigma, truth, 9e-4, r.edge_pull * kDt + noise(9e-4));
     g.update(raw, kDt, r.tracked ? &t : nullptr);
     up = truth * up;
   }
@@ -212,7 +211,8 @@ TEST(GyroBias, EdgesThatErrAsTheySayDoNotLoosenThePrior) {
     const MotionPrior raw = gyro_prior(true_rotation(k), Eigen::Vector3d::Zero());
     // Uniform in (-a, a) has sigma a / sqrt(3).
     const Eigen::Vector3d error = std::sqrt(3.0) * edge_sigma * Eigen::Vector3d(uniform(), uniform(), uniform());
-    const TrackResult t = tracked_from(g.corrected(raw, kDt), g.rotation_sigma(kDt), true_rotation(k), edge_sigma, error);
+    const TrackResult t =
+        tracked_from(g.corrected(raw, kDt), g.rotation_sigma(kDt), true_rotation(k), edge_sigma, error);
     g.update(raw, kDt, &t);
   }
   EXPECT_LT(g.rotation_sigma(kDt), 1.5 * p.gyro_rotation_sigma);
