@@ -67,7 +67,6 @@ std::optional<Eigen::Vector3d> gravity_up(const std::vector<ImuSample>& imu, con
   const double s = dt * 1e-9;
   const Eigen::Vector3d a_odom = (after->translation() - 2 * now->translation() + before->translation()) / (s * s);
   const Eigen::Vector3d up = R_body_imu * f / n - now->linear().transpose() * a_odom;
-  constexpr double kGravity = 9.81;  // m/s^2
   if (std::abs(up.norm() - kGravity) > 0.5 * kGravity) return std::nullopt;
   return up.normalized();
 }

@@ -13,6 +13,8 @@ namespace thinobs {
 
 using Timestamp = std::int64_t;  // nanoseconds
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// m/s^2: the size of gravity, as the generator's IMU feels it and the host expects it.
+constexpr double kGravity = 9.81;
 
 // A camera as its EuRoC sensor.yaml describes it (pinhole, radial-tangential).
 struct PinholeCamera {

@@ -115,7 +115,7 @@ TEST(MotionPrior, UpIsGravityWithTheWheelsAccelerationTakenOut) {
   // accelerometer reads R^T (a - g), tilted 0.1 rad (a / g) off the up
   // direction; odometry's positions give a back.
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  const Eigen::Vector3d a(1, 0, 0), g(0, 0, -9.81);
+  const Eigen::Vector3d a(1, 0, 0), g(0, 0, -kGravity);
   std::vector<PoseSample> odometry;
   std::vector<ImuSample> imu;
   for (int k = 0; k <= 400; ++k) {  // 2 s at 200 Hz
@@ -139,7 +139,7 @@ TEST(MotionPrior, UpIsGravityWithTheWheelsAccelerationTakenOut) {
   EXPECT_FALSE(gravity_up(imu, Eigen::Matrix3d::Identity(), odometry, 20'000'000, 50'000'000));
   EXPECT_FALSE(gravity_up(imu, Eigen::Matrix3d::Identity(), {}, 1'000'000'000, 50'000'000));
   // A specific force in g rather than m/s^2 is not gravity.
-  for (ImuSample& s : imu) s.accel /= 9.81;
+  for (ImuSample& s : imu) s.accel /= kGravity;
   EXPECT_FALSE(gravity_up(imu, Eigen::Matrix3d::Identity(), odometry, 1'000'000'000, 50'000'000));
 }
 
@@ -161,7 +161,7 @@ TEST(MotionPrior, OdometryAndImuGiveTheUpDirectionOfEachFrame) {
   EXPECT_FALSE(src.between(s.timestamp(0), s.timestamp(1)).up_current);
   std::sort(errors.begin(), errors.end());
   // The accelerometer's bias (0.05 m/s^2 spread: 5 mrad) and what odometry's
-  // acceleration misses.
+  // acceleration misses: 8.5 mrad in the median here, 16.5 at most.
   EXPECT_LT(errors[errors.size() / 2], 0.015);
-  EXPECT_LT(errors.back(), 0.04);
+  EXPECT_LT(errors.back(), 0.025);
 }

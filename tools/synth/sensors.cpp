@@ -23,7 +23,7 @@ std::vector<ImuSample> simulate_imu(const Trajectory& path, const ImuNoise& nois
   const double dt = 1.0 / noise.sensor.rate_hz;
   Vector3d bg = Vector3d::Zero(), ba = Vector3d::Zero();
   if (noise.enabled) bg = noise.gyro_bias_sigma * randn3(), ba = noise.accel_bias_sigma * randn3();
-  const Vector3d gravity(0, 0, -9.81);
+  const Vector3d gravity(0, 0, -kGravity);
   std::vector<ImuSample> out;
   const int n = static_cast<int>(std::floor(t_end / dt + 1e-9)) + 1;
   for (int k = 0; k < n; ++k) {
