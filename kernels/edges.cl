@@ -169,7 +169,9 @@ static inline intV dog_v(__global const ushort* b0, __global const ushort* b1, i
 }
 // A neighbour on the other side of zero, and this pixel the nearer to zero (or as near, when it is the first of the pair).
 static inline intV takes_crossing(intV d, intV e, int first) {
-  const intV ad = convert_intV(abs(d)), ae = convert_intV(abs(e));
+  // |d| as max(d, -d): PoCL 3.1 makes abs() of an int vector half-width
+  // instructions and shuffles (classify took 27 % longer, docs/OPENCL.md).
+  const intV ad = max(d, -d), ae = max(e, -e);
   return ((d >= 0) ^ (e >= 0)) & (first ? ad <= ae : ad < ae);
 }
 #endif
@@ -379,9 +381,9 @@ static inline int edges_before_row(__global const int* row_edges, int y) {
 
 // One edge of the list at (x, y), number n: the subpixel crossing
 // (host/stage_formulas.h) and the finer blur's gradient in grey levels / px.
-static inline void list_edge(__global const ushort* b0, __global const ushort* b1, int W, int row, int up, int down,
-                             int x, int y, float gradient_scale, int n, __global int* index,
-                             __global EdgePixel* edges) {
+static inline ALWAYS_INLINE void list_edge(__global const ushort* b0, __global const ushort* b1, int W, int row,
+                                           int up, int down, int x, int y, float gradient_scale, int n,
+                                           __global int* index, __global EdgePixel* edges) {
   const int left = row + clamp_index(x - 1, W), right = row + clamp_index(x + 1, W);
   EdgePixel e;
   e.x = x;

@@ -23,8 +23,9 @@ typedef struct {
   float variance;
 } SearchResult;
 
-// A candidate's check is inlined into the search's walks: PoCL called it,
-// a call (and an AVX state change) a candidate. Not OpenCL C but Clang's
+// A candidate's check is inlined into the search's walks, and an edge's
+// entry into the list's rows: PoCL called them, a call (and an AVX state
+// change) a candidate or an edge. Not OpenCL C but Clang's
 // (PoCL's and most vendors' compilers); elsewhere the compiler decides.
 #ifdef __clang__
 #define ALWAYS_INLINE __attribute__((always_inline))

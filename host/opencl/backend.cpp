@@ -134,16 +134,19 @@ class OpenClBackend final : public Backend {
     const int W = started.W, H = started.H;
     const std::size_t pixels = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
     const cl::Context& c = p_.context;
-    int pass = kPassesPerRound;
-    bool listed = true;
-    while (grew()) {
-      hysteresis_round(W, H, map, pass);
-      pass += kPassesPerRound;
-      listed = false;
-    }
-    if (!listed) list_edges(W, H, map);
+    // The first round's count comes back with its flag (one wait): it is
+    // the count whenever that round left the mask stable, as it nearly always does.
     int totals[2] = {0, 0};
-    read("read edge count", totals_(), sizeof totals, totals, CL_TRUE);
+    read("read edge count", totals_(), sizeof totals, totals);
+    if (grew()) {
+      int pass = kPassesPerRound;
+      do {
+        hysteresis_round(W, H, map, pass);
+        pass += kPassesPerRound;
+      } while (grew());
+      list_edges(W, H, map);
+      read("read edge count", totals_(), sizeof totals, totals, CL_TRUE);
+    }
     const std::size_t n = static_cast<std::size_t>(totals[0]), bytes = n * sizeof(EdgePixel);
     out.strong = totals[1];
     out.edges.resize(n);
