@@ -176,9 +176,12 @@ static inline intV takes_crossing(intV d, intV e, int first) {
 }
 #endif
 
+// Its first work-item also clears the flag of the first hysteresis round
+// (status[2], below), which runs after it: one command fewer a view.
 __kernel void classify(__global const ushort* b0, __global const ushort* b1, int W, int H, int high_sq, int low_sq,
-                       __global uchar* level, __global uchar* mask) {
+                       __global uchar* level, __global uchar* mask, __global int* status) {
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
+  if (x0 == 0 && y == 0) status[2] = 0;
   if (x0 >= W || y >= H) return;
 #if PIXELS_PER_ITEM > 1
   if (x0 + PIXELS_PER_ITEM <= W) {
@@ -205,9 +208,11 @@ __kernel void classify(__global const ushort* b0, __global const ushort* b1, int
 
 // Hysteresis, one pass, as the device prefers it (HYSTERESIS_SERIAL, chosen
 // on the host with the device type). Either way a pass floods tiles through
-// the candidates from what is marked in and around them, sets *changed when
-// it added a pixel, and passes repeat until one adds none: the result is the
-// set of candidates 8-connected to a strong one, whatever the order of work.
+// the candidates from what is marked in and around them, sets
+// status[flag_slot] when it added a pixel, and passes repeat until one adds
+// none: the result is the set of candidates 8-connected to a strong one,
+// whatever the order of work. (status: [0] edges, [1] strong ones, [2] the
+// flag the host reads, that of a round's last pass; [3] the other passes'.)
 #if HYSTERESIS_SERIAL
 // CPUs: one work-item a TILE_W x TILE_H tile floods it alone with a stack, in
 // place. The first pass floods each tile from its strong pixels; a later one
@@ -224,7 +229,8 @@ static inline void push_if_candidate(__global const uchar* level, __global uchar
 }
 
 __kernel void hysteresis_pass(__global const uchar* level, __global uchar* mask, int W, int H, int first_pass,
-                              __global int* changed, __global const int* dirty_in, __global int* dirty_out) {
+                              __global int* status, int flag_slot, __global const int* dirty_in,
+                              __global int* dirty_out) {
   const int tiles_x = (W + TILE_W - 1) / TILE_W, tiles_y = (H + TILE_H - 1) / TILE_H;
   const int t = get_global_id(0);
   if (t >= tiles_x * tiles_y) return;
@@ -275,7 +281,7 @@ __kernel void hysteresis_pass(__global const uchar* level, __global uchar* mask,
       }
   }
   dirty_out[t] = added > 0;
-  if (added) *changed = 1;
+  if (added) status[flag_slot] = 1;
 }
 #else
 // GPUs: a work-group a tile, a work-item a pixel, rounds in local memory
@@ -283,7 +289,7 @@ __kernel void hysteresis_pass(__global const uchar* level, __global uchar* mask,
 // found them) to mask_out, the host swapping the two between passes.
 __kernel __attribute__((reqd_work_group_size(TILE_W, TILE_H, 1)))
 void hysteresis_pass(__global const uchar* level, __global const uchar* mask_in, int W, int H,
-                     __global uchar* mask_out, __global int* changed) {
+                     __global uchar* mask_out, __global int* status, int flag_slot) {
   __local uchar tile[TILE_H + 2][TILE_W + 2];
   __local int grew;
   const int lx = get_local_id(0), ly = get_local_id(1);
@@ -318,7 +324,7 @@ void hysteresis_pass(__global const uchar* level, __global const uchar* mask_in,
   }
   if (inside) {
     mask_out[y * W + x] = mine;
-    if (mine != start) *changed = 1;
+    if (mine != start) status[flag_slot] = 1;
   }
 }
 #endif
@@ -400,19 +406,50 @@ static inline ALWAYS_INLINE void list_edge(__global const ushort* b0, __global c
   edges[n] = e;
 }
 
-// The edge list and the index map, one work-item a row.
-// The last row writes totals: [0] edges, [1] strong ones.
+// A row of the map as one bit a pixel (rows of (W + 31) / 32 words) and,
+// before each word, the edges before it in raster order (n: before the
+// row): what the search tests (search.cl's Target).
+static inline uint bits_of_16(__global const uchar* mask) {
+  const int16 on = convert_int16(vload16(0, mask)) != (int16)(0);
+  const int16 v = on & (int16)(1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768);
+  const int8 a = v.lo + v.hi;
+  const int4 b = a.lo + a.hi;
+  const int2 c = b.lo + b.hi;
+  return (uint)(c.x + c.y);
+}
+
+static inline void row_bits(__global const uchar* mask, int W, int y, int n, __global uint* bits,
+                            __global int* before) {
+  const int words = (W + 31) / 32;
+  for (int w = 0; w < words; ++w) {
+    const int x0 = w * 32;
+    uint b = 0;
+    if (x0 + 32 <= W) {
+      b = bits_of_16(mask + y * W + x0) | (bits_of_16(mask + y * W + x0 + 16) << 16);
+    } else {
+      for (int x = x0; x < W; ++x) b |= (uint)(mask[y * W + x] != 0) << (x - x0);
+    }
+    bits[y * words + w] = b;
+    before[y * words + w] = n;
+    n += (int)popcount(b);
+  }
+}
+
+// The edge list, the index map and the bits, one work-item a row.
+// The last row writes the totals: status[0] edges, status[1] strong ones.
 __kernel void list_edges(__global const uchar* mask, __global const ushort* b0, __global const ushort* b1, int W,
                          int H, __global const int* row_edges, __global const int* row_strong, float gradient_scale,
-                         __global int* index, __global EdgePixel* edges, __global int* totals) {
+                         __global int* index, __global EdgePixel* edges, __global uint* bits, __global int* before,
+                         __global int* status) {
   const int y = get_global_id(0);
   if (y >= H) return;
   int n = edges_before_row(row_edges, y);
+  row_bits(mask, W, y, n, bits, before);
   if (y == H - 1) {
     int strong = 0;
     for (int j = 0; j < H; ++j) strong += row_strong[j];
-    totals[0] = n + row_edges[y];
-    totals[1] = strong;
+    status[0] = n + row_edges[y];
+    status[1] = strong;
   }
   const int up = clamp_index(y - 1, H) * W, down = clamp_index(y + 1, H) * W, row = y * W;
   int x = 0;
@@ -439,38 +476,5 @@ __kernel void list_edges(__global const uchar* mask, __global const ushort* b0, 
     }
     list_edge(b0, b1, W, row, up, down, x, y, gradient_scale, n, index, edges);
     ++n;
-  }
-}
-
-
-// The map as one bit a pixel (rows of (W + 31) / 32 words) and, before each
-// word, the edges before it in raster order, one work-item a row: what the
-// search tests (search.cl's Target).
-static inline uint bits_of_16(__global const uchar* mask) {
-  const int16 on = convert_int16(vload16(0, mask)) != (int16)(0);
-  const int16 v = on & (int16)(1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768);
-  const int8 a = v.lo + v.hi;
-  const int4 b = a.lo + a.hi;
-  const int2 c = b.lo + b.hi;
-  return (uint)(c.x + c.y);
-}
-
-__kernel void edge_bits(__global const uchar* mask, int W, int H, __global const int* row_edges, __global uint* bits,
-                        __global int* before) {
-  const int y = get_global_id(0);
-  if (y >= H) return;
-  int n = edges_before_row(row_edges, y);
-  const int words = (W + 31) / 32;
-  for (int w = 0; w < words; ++w) {
-    const int x0 = w * 32;
-    uint b = 0;
-    if (x0 + 32 <= W) {
-      b = bits_of_16(mask + y * W + x0) | (bits_of_16(mask + y * W + x0 + 16) << 16);
-    } else {
-      for (int x = x0; x < W; ++x) b |= (uint)(mask[y * W + x] != 0) << (x - x0);
-    }
-    bits[y * words + w] = b;
-    before[y * words + w] = n;
-    n += (int)popcount(b);
   }
 }

@@ -15,7 +15,7 @@ static inline ALWAYS_INLINE void consider_edge(__global const EdgePixel* edges, 
 
 // Where the walk finds the target map's edges. With its list in raster
 // order (every map the edges kernels made) a 32nd of the index map's bytes
-// does: one bit a pixel (edges.cl's edge_bits), an edge's index its rank
+// does: one bit a pixel (edges.cl's row_bits), an edge's index its rank
 // among them, and the bits along an epipolar line stay in cache where the
 // index map's rows would not.
 typedef struct {

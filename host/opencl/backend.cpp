@@ -66,7 +66,6 @@ class OpenClBackend final : public Backend {
         hysteresis_(p.program, "hysteresis_pass"),
         count_rows_(p.program, "count_row_edges"),
         list_edges_(p.program, "list_edges"),
-        edge_bits_(p.program, "edge_bits"),
         distance_columns_(p.program, "distance_columns"),
         distance_rows_(p.program, "distance_rows"),
         search_(p.program, "search_segments"),
@@ -118,7 +117,7 @@ class OpenClBackend final : public Backend {
     write("write image", grey_.at_least(c, grey_kept_.total()), grey_kept_.total(), grey_kept_.data);
     blur(plan, W, H, strips);
     run_2d(classify_, W, H, b0_(), b1_(), W, H, plan.high_sq, plan.low_sq, level_.at_least(c, pixels),
-           map.mask.at_least(c, pixels));
+           map.mask.at_least(c, pixels), status_.at_least(c, sizeof(Status)));
     hysteresis_round(W, H, map, 0);
     list_edges(W, H, map);
   }
@@ -134,21 +133,20 @@ class OpenClBackend final : public Backend {
     const int W = started.W, H = started.H;
     const std::size_t pixels = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
     const cl::Context& c = p_.context;
-    // The first round's count comes back with its flag (one wait): it is
+    // The first round's count comes back with its flag (one read): it is
     // the count whenever that round left the mask stable, as it nearly always does.
-    int totals[2] = {0, 0};
-    read("read edge count", totals_(), sizeof totals, totals);
-    if (grew()) {
-      int pass = kPassesPerRound;
-      do {
+    Status status;
+    read("read edge count and flag", status_(), sizeof status, &status, CL_TRUE);
+    if (status.grew) {
+      for (int pass = kPassesPerRound; status.grew; pass += kPassesPerRound) {
         hysteresis_round(W, H, map, pass);
-        pass += kPassesPerRound;
-      } while (grew());
+        read("read edge count and flag", status_(), sizeof status, &status, CL_TRUE);
+      }
       list_edges(W, H, map);
-      read("read edge count", totals_(), sizeof totals, totals, CL_TRUE);
+      read("read edge count and flag", status_(), sizeof status, &status, CL_TRUE);
     }
-    const std::size_t n = static_cast<std::size_t>(totals[0]), bytes = n * sizeof(EdgePixel);
-    out.strong = totals[1];
+    const std::size_t n = static_cast<std::size_t>(status.edges), bytes = n * sizeof(EdgePixel);
+    out.strong = status.strong;
     out.edges.resize(n);
     out.mask.create(H, W);
     out.index.create(H, W);
@@ -216,8 +214,9 @@ class OpenClBackend final : public Backend {
     pending_.emplace_back(what, cl::Event());
     return &pending_.back().second;
   }
-  void write(const char* what, cl::Buffer& b, std::size_t bytes, const void* data, cl_bool blocking = CL_FALSE) {
-    if (bytes) queue_.enqueueWriteBuffer(b, blocking, 0, bytes, data, nullptr, event(what));
+  void write(const char* what, cl::Buffer& b, std::size_t bytes, const void* data, cl_bool blocking = CL_FALSE,
+             std::size_t offset = 0) {
+    if (bytes) queue_.enqueueWriteBuffer(b, blocking, offset, bytes, data, nullptr, event(what));
   }
   void read(const char* what, cl::Buffer& b, std::size_t bytes, void* data, cl_bool blocking = CL_FALSE) {
     if (bytes) queue_.enqueueReadBuffer(b, blocking, 0, bytes, data, nullptr, event(what));
@@ -264,7 +263,7 @@ class OpenClBackend final : public Backend {
     EdgePixel first{}, last{};
     bool raster_order = true;  // the edge list is (the searches' row runs rely on it)
     Buffer mask, index, edges;
-    Buffer bits, before;  // the search's view of the map (kernels/edges.cl's edge_bits)
+    Buffer bits, before;  // the search's view of the map (kernels/edges.cl's row_bits)
   };
 
   // The maps edges() made stay on the device, the one made longest ago
@@ -307,7 +306,7 @@ class OpenClBackend final : public Backend {
       return !(a.y < b.y || (a.y == b.y && a.x < b.x));
     };
     uploaded_.raster_order = std::adjacent_find(m.edges.begin(), m.edges.end(), not_after) == m.edges.end();
-    // The bits and counts edge_bits would make (a list out of raster order: the index map instead).
+    // The bits and counts row_bits would make (a list out of raster order: the index map instead).
     const std::size_t words = (static_cast<std::size_t>(mask.cols) + 31) / 32, cells = words * mask.rows;
     upload_bits_.assign(cells, 0u);
     upload_before_.resize(cells);
@@ -353,10 +352,19 @@ class OpenClBackend final : public Backend {
   // to do (the serial kernel skips clean tiles), and a pass after a stable
   // one adds nothing, so the result is that of passes until stable.
   static constexpr int kPassesPerRound = 3;
-  // One round from pass `first`, from and into map.mask.
+  // What the edge kernels tell the host (edges.cl's status).
+  struct Status {
+    int edges = 0, strong = 0;
+    int grew = 0;   // the last pass of the last round added a pixel
+    int other = 0;  // the other passes' flag, not read
+  };
+  static_assert(sizeof(Status) == 4 * sizeof(int), "edges.cl reads status as four ints");
+  static constexpr int kFlagSlot = offsetof(Status, grew) / 4, kOtherSlot = offsetof(Status, other) / 4;
+  // One round from pass `first`, from and into map.mask; the first round's
+  // flag was cleared by classify.
   void hysteresis_round(int W, int H, DeviceMap& map, int first) {
     const cl::Context& c = p_.context;
-    cl::Buffer& changed = changed_.at_least(c, 4);
+    cl::Buffer& status = status_.at_least(c, sizeof(Status));
     static const int zero = 0;  // read by a non-blocking write after this returns
     const int tiles = ((W + p_.tile_w - 1) / p_.tile_w) * ((H + p_.tile_h - 1) / p_.tile_h);
     if (p_.serial_hysteresis)
@@ -364,14 +372,16 @@ class OpenClBackend final : public Backend {
     else
       mask_scratch_.at_least(c, static_cast<std::size_t>(W) * static_cast<std::size_t>(H));
     for (int pass = first; pass < first + kPassesPerRound; ++pass) {
-      if (pass == first + kPassesPerRound - 1) write("write hysteresis flag", changed, 4, &zero);
+      const bool last = pass == first + kPassesPerRound - 1;
+      if (last && first > 0) write("write hysteresis flag", status, 4, &zero, CL_FALSE, kFlagSlot * 4);
+      const int slot = last ? kFlagSlot : kOtherSlot;
       if (p_.serial_hysteresis) {  // in place, a work-group a tile so that the cores share them out
-        set_args(hysteresis_.kernel, 0, level_(), map.mask(), W, H, pass == 0 ? 1 : 0, changed, dirty_[pass % 2](),
+        set_args(hysteresis_.kernel, 0, level_(), map.mask(), W, H, pass == 0 ? 1 : 0, status, slot, dirty_[pass % 2](),
                  dirty_[1 - pass % 2]());
         queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, cl::NDRange(tiles), cl::NDRange(1), nullptr,
                                     event(hysteresis_.name.c_str()));
       } else {  // from one buffer into the other
-        set_args(hysteresis_.kernel, 0, level_(), map.mask(), W, H, mask_scratch_(), changed);
+        set_args(hysteresis_.kernel, 0, level_(), map.mask(), W, H, mask_scratch_(), status, slot);
         queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange,
                                     cl::NDRange(round_up(W, p_.tile_w), round_up(H, p_.tile_h)),
                                     cl::NDRange(p_.tile_w, p_.tile_h), nullptr, event(hysteresis_.name.c_str()));
@@ -379,23 +389,16 @@ class OpenClBackend final : public Backend {
       }
     }
   }
-  // Did the last pass enqueued add a pixel?
-  bool grew() {
-    int flag = 0;
-    read("read hysteresis flag", changed_(), 4, &flag, CL_TRUE);
-    return flag != 0;
-  }
-  // The edge counts a row, then the list in raster order and the index map.
+  // The edge counts a row, then the list in raster order, the index map and the bits.
   void list_edges(int W, int H, DeviceMap& map) {
     const cl::Context& c = p_.context;
     const std::size_t pixels = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+    const std::size_t cells = static_cast<std::size_t>((W + 31) / 32) * static_cast<std::size_t>(H);
     run_walks(count_rows_, H, map.mask(), level_(), W, H, row_edges_.at_least(c, H * 4), row_strong_.at_least(c, H * 4));
     run_walks(list_edges_, H, map.mask(), b0_(), b1_(), W, H, row_edges_(), row_strong_(),
               static_cast<float>(EdgePlan::kGradientScale), map.index.at_least(c, pixels * 4),
-              edge_scratch_.at_least(c, pixels * sizeof(EdgePixel)), totals_.at_least(c, 8));
-    const std::size_t cells = static_cast<std::size_t>((W + 31) / 32) * static_cast<std::size_t>(H);
-    run_walks(edge_bits_, H, map.mask(), W, H, row_edges_(), map.bits.at_least(c, cells * 4),
-              map.before.at_least(c, cells * 4));
+              edge_scratch_.at_least(c, pixels * sizeof(EdgePixel)), map.bits.at_least(c, cells * 4),
+              map.before.at_least(c, cells * 4), status_.at_least(c, sizeof(Status)));
   }
 
   const opencl::Program& p_;
@@ -403,11 +406,11 @@ class OpenClBackend final : public Backend {
   bool profile_;
   std::vector<std::pair<std::string, cl::Event>> pending_;
   std::vector<DeviceTime> times_;
-  Kernel blur_rows_, blur_columns_, classify_, hysteresis_, count_rows_, list_edges_, edge_bits_, distance_columns_,
-      distance_rows_, search_;
+  Kernel blur_rows_, blur_columns_, classify_, hysteresis_, count_rows_, list_edges_, distance_columns_, distance_rows_,
+      search_;
   std::optional<Kernel> blur_strips_;  // the CPU shape's one-pass blur (pixels_per_item > 1)
-  Buffer grey_, rows_[2], b0_, b1_, level_, mask_scratch_, dirty_[2], changed_, row_edges_, row_strong_, totals_,
-      edge_scratch_, col_sq_, col_row_, col_edge_, squared_, nearest_, requests_, results_;
+  Buffer grey_, rows_[2], b0_, b1_, level_, mask_scratch_, dirty_[2], status_, row_edges_, row_strong_, edge_scratch_,
+      col_sq_, col_row_, col_edge_, squared_, nearest_, requests_, results_;
   // Enough for the detector's maps: the last frames' left views as far back
   // as the temporal search looks (11 in mono, 10 frames back), the right view.
   std::array<DeviceMap, 12> resident_;
