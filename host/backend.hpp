@@ -26,6 +26,11 @@ class Backend {
   // half does it all.
   virtual void start_edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) { edges(grey, plan, out); }
   virtual void finish_edges(EdgeMap& /*out*/) {}
+  // Maps from now on with their mask and index on the device only
+  // (EdgeMap::host_pixels false), when wanted and the backend keeps maps on
+  // a device: two reads fewer a view for a caller that needs only the list.
+  // Returns whether it will; by default not. Every backend takes such maps.
+  virtual bool keep_pixels_on_device(bool /*wanted*/) { return false; }
   virtual void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out) = 0;
   virtual void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
                       std::vector<SearchResult>& out) = 0;

@@ -32,13 +32,18 @@ void keep_spread(std::vector<TrackedEdge>& edges, int count) {
 
 Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geometry,
                    const std::optional<SonarRing>& sonar_ring)
-    : config_(config), geometry_(geometry), backend_(make_backend(config.backend, config.opencl_device)),
+    : config_(config),
+      geometry_(geometry),
+      backend_(make_backend(config.backend, config.opencl_device)),
       glue_threads_(!backend_->runs_own_cpu_threads()),
-      threshold_(config.edges, [&] {
-        ThresholdControl c = config.threshold;
-        c.target_edges = static_cast<int>(std::lround(c.target_edges * (double(geometry.width) * geometry.height / (640.0 * 480.0))));
-        return c;
-      }()),
+      pixels_on_device_(backend_->keep_pixels_on_device(true)),
+      threshold_(config.edges,
+                 [&] {
+                   ThresholdControl c = config.threshold;
+                   c.target_edges = static_cast<int>(
+                       std::lround(c.target_edges * (double(geometry.width) * geometry.height / (640.0 * 480.0))));
+                   return c;
+                 }()),
       gyro_bias_(config.tracker) {
   if (config_.mode == Mode::stereo && !(geometry_.baseline > 0))
     throw std::invalid_argument("stereo mode needs a stereo pair (the geometry has no baseline)");
@@ -189,22 +194,23 @@ const EdgeMap& Detector::earlier_map(PastFrame& past) {
     map.mask.setTo(0), map.index.setTo(-1);
     map.edges.clear();
   }
-  const int old_n = static_cast<int>(map.edges.size());
+  // The list moves into the map (the past frame is not searched again once
+  // a later one is); its pixels set again (unless they stay on the device),
+  // the map equals the one the backend made, and so may keep its device copy's tag.
+  const int old_n = pixels_on_device_ ? 0 : static_cast<int>(map.edges.size());
 #pragma omp parallel for schedule(static) if (glue_threads_)
   for (int i = 0; i < old_n; ++i) {
     const EdgePixel& e = map.edges[i];
     map.mask(e.y, e.x) = 0, map.index(e.y, e.x) = -1;
   }
-  // The list moves into the map (the past frame is not searched again once
-  // a later one is); its pixels set again, the map equals the one the
-  // backend made, and so may keep its device copy's tag.
   std::swap(map.edges, past.edges);
-  const int n = static_cast<int>(map.edges.size());
+  const int n = pixels_on_device_ ? 0 : static_cast<int>(map.edges.size());
 #pragma omp parallel for schedule(static) if (glue_threads_)
   for (int i = 0; i < n; ++i) {
     const EdgePixel& e = map.edges[i];
     map.mask(e.y, e.x) = 255, map.index(e.y, e.x) = i;
   }
+  map.host_pixels = !pixels_on_device_;
   map.strong = past.strong;
   map.device_tag = past.device_tag;
   earlier_number_ = past.number;

@@ -142,6 +142,9 @@ class Detector {
   // unless the backend has threads of its own on these cores (PoCL): OpenMP's
   // waiting threads would spin against them.
   bool glue_threads_;
+  // The maps' mask and index stay on the backend's device: the detector
+  // reads only their lists, and the backend searches and transforms its own copies.
+  bool pixels_on_device_;
   EdgeThreshold threshold_;
   std::optional<SonarAlarm> sonar_;
   // The previous frame's edges and their depth state.

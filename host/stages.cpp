@@ -65,4 +65,21 @@ void clip_to_image(SearchRequest& r, int width, int height) {
   r.t_max = static_cast<float>(t_min + hi);
 }
 
+const EdgeMap& with_host_pixels(const EdgeMap& map, EdgeMap& scratch) {
+  if (map.host_pixels) return map;
+  scratch.mask.create(map.mask.rows, map.mask.cols);
+  scratch.index.create(map.mask.rows, map.mask.cols);
+  scratch.mask.setTo(0);
+  scratch.index.setTo(-1);
+  scratch.edges = map.edges;
+  for (std::size_t i = 0; i < map.edges.size(); ++i) {
+    const EdgePixel& e = map.edges[i];
+    scratch.mask(e.y, e.x) = 255, scratch.index(e.y, e.x) = static_cast<int>(i);
+  }
+  scratch.strong = map.strong;
+  scratch.device_tag = 0;  // not the device's copy: a map of its own
+  scratch.host_pixels = true;
+  return scratch;
+}
+
 }  // namespace thinobs

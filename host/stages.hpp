@@ -74,7 +74,15 @@ struct EdgeMap {
   // this tag (the OpenCL backend, so that the distance transform and the
   // searches need not upload it again). Code that changes a map by hand sets it to 0.
   std::uint64_t device_tag = 0;
+  // False: mask and index have the image's size but not its contents, which
+  // stay on the device (Backend::keep_pixels_on_device); with_host_pixels
+  // gives them. edges and strong are filled either way.
+  bool host_pixels = true;
 };
+
+// The map itself when its pixels are on the host, else `scratch` made from
+// its list (what a backend that reads the pixels takes).
+const EdgeMap& with_host_pixels(const EdgeMap& map, EdgeMap& scratch);
 
 // Do two gradients point the same way, within an angle (under 90 degrees) whose
 // cosine is cos_max? (host-side checks of tracking and propagation; the search

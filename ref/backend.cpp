@@ -11,14 +11,20 @@ namespace {
 class RefBackend final : public Backend {
  public:
   std::string name() const override { return "ref"; }
-  void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) override { ref::edges(grey, plan, out); }
+  void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) override {
+    ref::edges(grey, plan, out);
+    out.host_pixels = true;
+  }
   void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out) override {
-    ref::distance(edges, params, out);
+    ref::distance(with_host_pixels(edges, pixels_), params, out);
   }
   void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
               std::vector<SearchResult>& out) override {
-    ref::search(target, requests, params, out);
+    ref::search(with_host_pixels(target, pixels_), requests, params, out);
   }
+
+ private:
+  EdgeMap pixels_;  // a map's pixels made on the host, for one whose pixels stayed on a device
 };
 
 }  // namespace

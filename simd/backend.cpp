@@ -13,19 +13,23 @@ namespace {
 class SimdBackend final : public Backend {
  public:
   std::string name() const override { return "simd"; }
-  void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) override { simd::edges(grey, plan, out, edges_); }
+  void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) override {
+    simd::edges(grey, plan, out, edges_);
+    out.host_pixels = true;
+  }
   void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out) override {
-    simd::distance(edges, params, out, distance_);
+    simd::distance(with_host_pixels(edges, pixels_), params, out, distance_);
   }
   void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
               std::vector<SearchResult>& out) override {
-    simd::search(target, requests, params, out, search_);
+    simd::search(with_host_pixels(target, pixels_), requests, params, out, search_);
   }
 
  private:
   simd::EdgeWorkspace edges_;
   simd::DistanceWorkspace distance_;
   simd::SearchWorkspace search_;
+  EdgeMap pixels_;  // a map's pixels made on the host, for one whose pixels stayed on a device
 };
 
 }  // namespace

@@ -1,8 +1,8 @@
 // What is particular to the OpenCL backend: choosing a device, falling back to
 // simd, the build log, the kernels shaped for a GPU as well as for a CPU (also
-// where linking has to cross many tiles), maps kept on the device, edges
-// started and finished around other stages, none uploaded by the detector,
-// empty images. Its equivalence with the reference: test_backend_equivalence.cpp.
+// where linking has to cross many tiles), maps kept on the device (with their
+// pixels there only, too), edges started and finished around other stages,
+// none uploaded by the detector, empty images. Its equivalence with the reference: test_backend_equivalence.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -178,6 +178,58 @@ TEST(OpenCl, MapsKeptOnTheDeviceGiveWhatTheirHostCopiesGive) {
     std::vector<SearchResult> results;
     expect_same_search(*ref, *cl, m, random_requests(m, 300, rng), "map " + std::to_string(k), results);
   }
+}
+
+TEST(OpenCl, MapsWithTheirPixelsOnTheDeviceGiveWhatFullMapsGive) {
+  // keep_pixels_on_device: the maps' mask and index are not read back. The
+  // lists are the reference's; the distance transform and the searches
+  // give the reference's results on the device's copies, on maps no longer
+  // kept there (14 made, 12 kept) and in the other backends, which make
+  // the pixels from the list.
+  const auto ref = make_backend("ref"), simd = make_backend("simd"), cl = make_opencl_backend("");
+  EXPECT_FALSE(ref->keep_pixels_on_device(true));
+  EXPECT_FALSE(simd->keep_pixels_on_device(true));
+  ASSERT_TRUE(cl->keep_pixels_on_device(true));
+  std::vector<EdgeMap> maps(14), full(14);
+  for (std::size_t k = 0; k < maps.size(); ++k) {
+    const cv::Mat1b img = random_image(160 + static_cast<int>(k), 120, 50 + static_cast<unsigned>(k));
+    cl->edges(img, edge_plan({}), maps[k]);
+    ref->edges(img, edge_plan({}), full[k]);
+    EXPECT_FALSE(maps[k].host_pixels);
+    EXPECT_EQ(maps[k].mask.size(), full[k].mask.size());
+    EdgeMap scratch;
+    expect_equal_maps(full[k], with_host_pixels(maps[k], scratch),
+                      "map " + std::to_string(k) + "'s pixels from its list");
+  }
+  std::mt19937 rng(13);
+  for (std::size_t k = 0; k < maps.size(); ++k) {
+    const std::string what = "map " + std::to_string(k) + (k < 2 ? " (no longer on the device)" : "");
+    DistanceField expected;
+    ref->distance(full[k], {}, expected);
+    for (Backend* b : {cl.get(), ref.get(), simd.get()}) {
+      DistanceField d;
+      b->distance(maps[k], {}, d);
+      EXPECT_EQ(cv::countNonZero(d.nearest != expected.nearest), 0) << what << " on " << b->name();
+      EXPECT_EQ(cv::countNonZero(d.squared != expected.squared), 0) << what << " on " << b->name();
+    }
+    const std::vector<SearchRequest> requests = random_requests(full[k], 300, rng);
+    std::vector<SearchResult> expected_results, results;
+    ref->search(full[k], requests, {}, expected_results);
+    for (Backend* b : {cl.get(), ref.get(), simd.get()}) {
+      b->search(maps[k], requests, {}, results);
+      ASSERT_EQ(results.size(), expected_results.size());
+      for (std::size_t i = 0; i < results.size(); ++i)
+        ASSERT_TRUE(results[i].count == expected_results[i].count && results[i].mean_t == expected_results[i].mean_t &&
+                    results[i].variance == expected_results[i].variance)
+            << what << " on " << b->name() << ", request " << i;
+    }
+  }
+  // Asked for the pixels again, it reads them back.
+  EXPECT_FALSE(cl->keep_pixels_on_device(false));
+  EdgeMap again;
+  cl->edges(random_image(160, 120, 50), edge_plan({}), again);
+  EXPECT_TRUE(again.host_pixels);
+  expect_equal_maps(full[0], again, "with the pixels read back");
 }
 
 TEST(OpenCl, TheDetectorUploadsNoMapItsBackendMade) {

@@ -77,6 +77,7 @@ class OpenClBackend final : public Backend {
   std::string name() const override { return "opencl"; }
   std::string device() const override { return p_.device.platform_name + " / " + p_.device.name; }
   bool runs_own_cpu_threads() const override { return p_.device.type == "CPU"; }
+  bool keep_pixels_on_device(bool wanted) override { return pixels_on_device_ = wanted; }
 
   void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) override {
     start_edges(grey, plan, out);
@@ -97,7 +98,7 @@ class OpenClBackend final : public Backend {
     out.device_tag = 0;  // out is not that map until finish_edges
     started_ = {nullptr, W, H, &out};
     if (pixels == 0) {  // no work-items to launch
-      out.mask.create(H, W), out.index.create(H, W), out.edges.clear(), out.strong = 0;
+      out.mask.create(H, W), out.index.create(H, W), out.edges.clear(), out.strong = 0, out.host_pixels = true;
       return;
     }
     DeviceMap& map = oldest();
@@ -154,9 +155,14 @@ class OpenClBackend final : public Backend {
     if (bytes)
       queue_.enqueueCopyBuffer(edge_scratch_(), map.edges.at_least(c, bytes), 0, 0, bytes, nullptr,
                                event("copy edge list"));
-    read("read edge list", edge_scratch_(), bytes, out.edges.data());
-    read("read edge map", map.mask(), pixels, out.mask.data);
-    read("read edge index", map.index(), pixels * 4, out.index.data, CL_TRUE);
+    out.host_pixels = !pixels_on_device_;
+    if (pixels_on_device_) {
+      read("read edge list", edge_scratch_(), bytes, out.edges.data(), CL_TRUE);
+    } else {
+      read("read edge list", edge_scratch_(), bytes, out.edges.data());
+      read("read edge map", map.mask(), pixels, out.mask.data);
+      read("read edge index", map.index(), pixels * 4, out.index.data, CL_TRUE);
+    }
     settle();
     keep(map, out);
   }
@@ -288,12 +294,15 @@ class OpenClBackend final : public Backend {
   // The device copy of a host map: kept when its tag, size and ends agree
   // (a map changed by hand without resetting its tag is caught most of the
   // time by its size or ends), else uploaded into a map that is not kept.
-  DeviceMap& on_device(const EdgeMap& m) {
+  DeviceMap& on_device(const EdgeMap& kept) {
     for (DeviceMap& d : resident_)
-      if (m.device_tag != 0 && d.tag == m.device_tag && d.W == m.mask.cols && d.H == m.mask.rows && d.n == m.edges.size() &&
-          (d.n == 0 || (same_pixel(d.first, m.edges.front()) && same_pixel(d.last, m.edges.back())))) {
+      if (kept.device_tag != 0 && d.tag == kept.device_tag && d.W == kept.mask.cols && d.H == kept.mask.rows &&
+          d.n == kept.edges.size() &&
+          (d.n == 0 || (same_pixel(d.first, kept.edges.front()) && same_pixel(d.last, kept.edges.back())))) {
         return d;
       }
+    // Not here (any more): uploaded, its pixels made from its list if they stayed on the device.
+    const EdgeMap& m = with_host_pixels(kept, host_pixels_);
     const cl::Context& c = p_.context;
     const cv::Mat1b mask = continuous(m.mask);
     const cv::Mat1i index = continuous(m.index);
@@ -415,6 +424,8 @@ class OpenClBackend final : public Backend {
   // as the temporal search looks (11 in mono, 10 frames back), the right view.
   std::array<DeviceMap, 12> resident_;
   DeviceMap uploaded_;
+  bool pixels_on_device_ = false;  // the maps made leave their mask and index on the device
+  EdgeMap host_pixels_;            // an upload's pixels made from its list
   std::vector<std::uint32_t> upload_bits_;
   std::vector<int> upload_before_;
   std::pair<Buffer, std::vector<int>> taps0_, taps1_;
