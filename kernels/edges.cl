@@ -176,12 +176,12 @@ static inline intV takes_crossing(intV d, intV e, int first) {
 }
 #endif
 
-// Its first work-item also clears the flag of the first hysteresis round
-// (status[2], below), which runs after it: one command fewer a view.
+// Its first work-item also clears the first hysteresis round's flag
+// (status->grew), which runs after it: one command fewer a view.
 __kernel void classify(__global const ushort* b0, __global const ushort* b1, int W, int H, int high_sq, int low_sq,
-                       __global uchar* level, __global uchar* mask, __global int* status) {
+                       __global uchar* level, __global uchar* mask, __global EdgeStatus* status) {
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
-  if (x0 == 0 && y == 0) status[2] = 0;
+  if (x0 == 0 && y == 0) status->grew = 0;
   if (x0 >= W || y >= H) return;
 #if PIXELS_PER_ITEM > 1
   if (x0 + PIXELS_PER_ITEM <= W) {
@@ -208,11 +208,10 @@ __kernel void classify(__global const ushort* b0, __global const ushort* b1, int
 
 // Hysteresis, one pass, as the device prefers it (HYSTERESIS_SERIAL, chosen
 // on the host with the device type). Either way a pass floods tiles through
-// the candidates from what is marked in and around them, sets
-// status[flag_slot] when it added a pixel, and passes repeat until one adds
-// none: the result is the set of candidates 8-connected to a strong one,
-// whatever the order of work. (status: [0] edges, [1] strong ones, [2] the
-// flag the host reads, that of a round's last pass; [3] the other passes'.)
+// the candidates from what is marked in and around them, and passes repeat
+// until one adds none: the result is the set of candidates 8-connected to a
+// strong one, whatever the order of work. The last pass of a round of them
+// (last_pass) sets status->grew when it added a pixel: the host reads that.
 #if HYSTERESIS_SERIAL
 // CPUs: one work-item a TILE_W x TILE_H tile floods it alone with a stack, in
 // place. The first pass floods each tile from its strong pixels; a later one
@@ -229,7 +228,7 @@ static inline void push_if_candidate(__global const uchar* level, __global uchar
 }
 
 __kernel void hysteresis_pass(__global const uchar* level, __global uchar* mask, int W, int H, int first_pass,
-                              __global int* status, int flag_slot, __global const int* dirty_in,
+                              __global EdgeStatus* status, int last_pass, __global const int* dirty_in,
                               __global int* dirty_out) {
   const int tiles_x = (W + TILE_W - 1) / TILE_W, tiles_y = (H + TILE_H - 1) / TILE_H;
   const int t = get_global_id(0);
@@ -281,7 +280,7 @@ __kernel void hysteresis_pass(__global const uchar* level, __global uchar* mask,
       }
   }
   dirty_out[t] = added > 0;
-  if (added) status[flag_slot] = 1;
+  if (added && last_pass) status->grew = 1;
 }
 #else
 // GPUs: a work-group a tile, a work-item a pixel, rounds in local memory
@@ -289,7 +288,7 @@ __kernel void hysteresis_pass(__global const uchar* level, __global uchar* mask,
 // found them) to mask_out, the host swapping the two between passes.
 __kernel __attribute__((reqd_work_group_size(TILE_W, TILE_H, 1)))
 void hysteresis_pass(__global const uchar* level, __global const uchar* mask_in, int W, int H,
-                     __global uchar* mask_out, __global int* status, int flag_slot) {
+                     __global uchar* mask_out, __global EdgeStatus* status, int last_pass) {
   __local uchar tile[TILE_H + 2][TILE_W + 2];
   __local int grew;
   const int lx = get_local_id(0), ly = get_local_id(1);
@@ -324,7 +323,7 @@ void hysteresis_pass(__global const uchar* level, __global const uchar* mask_in,
   }
   if (inside) {
     mask_out[y * W + x] = mine;
-    if (mine != start) status[flag_slot] = 1;
+    if (mine != start && last_pass) status->grew = 1;
   }
 }
 #endif
@@ -436,11 +435,11 @@ static inline void row_bits(__global const uchar* mask, int W, int y, int n, __g
 }
 
 // The edge list, the index map and the bits, one work-item a row.
-// The last row writes the totals: status[0] edges, status[1] strong ones.
+// The last row writes the totals into status.
 __kernel void list_edges(__global const uchar* mask, __global const ushort* b0, __global const ushort* b1, int W,
                          int H, __global const int* row_edges, __global const int* row_strong, float gradient_scale,
                          __global int* index, __global EdgePixel* edges, __global uint* bits, __global int* before,
-                         __global int* status) {
+                         __global EdgeStatus* status) {
   const int y = get_global_id(0);
   if (y >= H) return;
   int n = edges_before_row(row_edges, y);
@@ -448,8 +447,8 @@ __kernel void list_edges(__global const uchar* mask, __global const ushort* b0, 
   if (y == H - 1) {
     int strong = 0;
     for (int j = 0; j < H; ++j) strong += row_strong[j];
-    status[0] = n + row_edges[y];
-    status[1] = strong;
+    status->edges = n + row_edges[y];
+    status->strong = strong;
   }
   const int up = clamp_index(y - 1, H) * W, down = clamp_index(y + 1, H) * W, row = y * W;
   int x = 0;

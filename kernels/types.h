@@ -1,8 +1,9 @@
 // OpenCL C, not C++: the declarations the kernels share (the build puts it
 // after host/stage_formulas.h and before the stages).
 // The data the kernels share with the host: the layouts of host/stages.hpp's
-// EdgePixel, SearchRequest and SearchResult (all 4-byte fields, no padding;
-// host/opencl/backend.cpp asserts the sizes and offsets on its side).
+// EdgePixel, SearchRequest and SearchResult, and of the OpenCL backend's
+// EdgeStatus (all 4-byte fields, no padding; host/opencl/backend.cpp
+// asserts the sizes and offsets on its side).
 typedef struct {
   int x, y;
   float sx, sy;
@@ -22,6 +23,14 @@ typedef struct {
   float mean_t;
   float variance;
 } SearchResult;
+
+// What a view's edge kernels tell the host in one read: the list's length,
+// the strong edges among them, and whether the last hysteresis round's last
+// pass added a pixel.
+typedef struct {
+  int edges, strong;
+  int grew;
+} EdgeStatus;
 
 // A candidate's check is inlined into the search's walks, and an edge's
 // entry into the list's rows: PoCL called them, a call (and an AVX state

@@ -31,6 +31,13 @@ static_assert(sizeof(EdgePixel) == 28 && offsetof(EdgePixel, sx) == 8 && offseto
 static_assert(sizeof(SearchRequest) == 32 && offsetof(SearchRequest, t_min) == 16 && offsetof(SearchRequest, gy) == 28);
 static_assert(sizeof(SearchResult) == 12 && offsetof(SearchResult, variance) == 8);
 
+// What a view's edge kernels tell the host (its layout: kernels/types.h).
+struct EdgeStatus {
+  int edges = 0, strong = 0;
+  int grew = 0;  // the last pass of the last hysteresis round added a pixel
+};
+static_assert(sizeof(EdgeStatus) == 12 && offsetof(EdgeStatus, grew) == 8);
+
 std::size_t round_up(std::size_t n, std::size_t multiple) { return (n + multiple - 1) / multiple * multiple; }
 
 // A device buffer that grows to what is asked of it and is otherwise kept.
@@ -118,7 +125,7 @@ class OpenClBackend final : public Backend {
     write("write image", grey_.at_least(c, grey_kept_.total()), grey_kept_.total(), grey_kept_.data);
     blur(plan, W, H, strips);
     run_2d(classify_, W, H, b0_(), b1_(), W, H, plan.high_sq, plan.low_sq, level_.at_least(c, pixels),
-           map.mask.at_least(c, pixels), status_.at_least(c, sizeof(Status)));
+           map.mask.at_least(c, pixels), status_.at_least(c, sizeof(EdgeStatus)));
     hysteresis_round(W, H, map, 0);
     list_edges(W, H, map);
   }
@@ -136,7 +143,7 @@ class OpenClBackend final : public Backend {
     const cl::Context& c = p_.context;
     // The first round's count comes back with its flag (one read): it is
     // the count whenever that round left the mask stable, as it nearly always does.
-    Status status;
+    EdgeStatus status;
     read("read edge count and flag", status_(), sizeof status, &status, CL_TRUE);
     if (status.grew) {
       for (int pass = kPassesPerRound; status.grew; pass += kPassesPerRound) {
@@ -361,19 +368,11 @@ class OpenClBackend final : public Backend {
   // to do (the serial kernel skips clean tiles), and a pass after a stable
   // one adds nothing, so the result is that of passes until stable.
   static constexpr int kPassesPerRound = 3;
-  // What the edge kernels tell the host (edges.cl's status).
-  struct Status {
-    int edges = 0, strong = 0;
-    int grew = 0;   // the last pass of the last round added a pixel
-    int other = 0;  // the other passes' flag, not read
-  };
-  static_assert(sizeof(Status) == 4 * sizeof(int), "edges.cl reads status as four ints");
-  static constexpr int kFlagSlot = offsetof(Status, grew) / 4, kOtherSlot = offsetof(Status, other) / 4;
   // One round from pass `first`, from and into map.mask; the first round's
   // flag was cleared by classify.
   void hysteresis_round(int W, int H, DeviceMap& map, int first) {
     const cl::Context& c = p_.context;
-    cl::Buffer& status = status_.at_least(c, sizeof(Status));
+    cl::Buffer& status = status_.at_least(c, sizeof(EdgeStatus));
     static const int zero = 0;  // read by a non-blocking write after this returns
     const int tiles = ((W + p_.tile_w - 1) / p_.tile_w) * ((H + p_.tile_h - 1) / p_.tile_h);
     if (p_.serial_hysteresis)
@@ -382,15 +381,14 @@ class OpenClBackend final : public Backend {
       mask_scratch_.at_least(c, static_cast<std::size_t>(W) * static_cast<std::size_t>(H));
     for (int pass = first; pass < first + kPassesPerRound; ++pass) {
       const bool last = pass == first + kPassesPerRound - 1;
-      if (last && first > 0) write("write hysteresis flag", status, 4, &zero, CL_FALSE, kFlagSlot * 4);
-      const int slot = last ? kFlagSlot : kOtherSlot;
+      if (last && first > 0) write("write hysteresis flag", status, 4, &zero, CL_FALSE, offsetof(EdgeStatus, grew));
       if (p_.serial_hysteresis) {  // in place, a work-group a tile so that the cores share them out
-        set_args(hysteresis_.kernel, 0, level_(), map.mask(), W, H, pass == 0 ? 1 : 0, status, slot, dirty_[pass % 2](),
-                 dirty_[1 - pass % 2]());
+        set_args(hysteresis_.kernel, 0, level_(), map.mask(), W, H, pass == 0 ? 1 : 0, status, last ? 1 : 0,
+                 dirty_[pass % 2](), dirty_[1 - pass % 2]());
         queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, cl::NDRange(tiles), cl::NDRange(1), nullptr,
                                     event(hysteresis_.name.c_str()));
       } else {  // from one buffer into the other
-        set_args(hysteresis_.kernel, 0, level_(), map.mask(), W, H, mask_scratch_(), status, slot);
+        set_args(hysteresis_.kernel, 0, level_(), map.mask(), W, H, mask_scratch_(), status, last ? 1 : 0);
         queue_.enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange,
                                     cl::NDRange(round_up(W, p_.tile_w), round_up(H, p_.tile_h)),
                                     cl::NDRange(p_.tile_w, p_.tile_h), nullptr, event(hysteresis_.name.c_str()));
@@ -407,7 +405,7 @@ class OpenClBackend final : public Backend {
     run_walks(list_edges_, H, map.mask(), b0_(), b1_(), W, H, row_edges_(), row_strong_(),
               static_cast<float>(EdgePlan::kGradientScale), map.index.at_least(c, pixels * 4),
               edge_scratch_.at_least(c, pixels * sizeof(EdgePixel)), map.bits.at_least(c, cells * 4),
-              map.before.at_least(c, cells * 4), status_.at_least(c, sizeof(Status)));
+              map.before.at_least(c, cells * 4), status_.at_least(c, sizeof(EdgeStatus)));
   }
 
   const opencl::Program& p_;
