@@ -85,19 +85,21 @@ add_library(thinobs_tools STATIC
   tools/synth/render.cpp
   tools/synth/trajectory.cpp
   tools/synth/sensors.cpp
+  tools/synth/imaging.cpp
   tools/synth/sequence_writer.cpp
   tools/eval/metrics.cpp
   tools/eval/evaluate.cpp
   tools/eval/report.cpp
   tools/eval/plot.cpp
   tools/baseline/sgbm.cpp
+  tools/eval/thin_structures.cpp
   tools/import_middlebury.cpp
   tools/run.cpp
 )
 target_link_libraries(thinobs_tools PUBLIC thinobs Threads::Threads)
 thinobs_warnings(thinobs_tools)
 
-add_executable(thinobs_cli tools/main.cpp tools/demo.cpp)
+add_executable(thinobs_cli tools/main.cpp tools/synth_cli.cpp tools/demo.cpp)
 set_target_properties(thinobs_cli PROPERTIES OUTPUT_NAME thinobs)
 target_link_libraries(thinobs_cli PRIVATE thinobs_tools CLI11::CLI11)
 thinobs_warnings(thinobs_cli)

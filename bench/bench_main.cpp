@@ -36,7 +36,7 @@ Frame render_pair(int w, int h, synth::RenderOptions opt = {}) {
                                        opt, false);
   const auto right = synth::render_view(spec.scene, rig, [&](double s) { return path.T_world_body(s) * rig.T_body_right(); },
                                         t, opt, false);
-  return {synth::expose(left.radiance, 1.0, 1.5, 1), synth::expose(right.radiance, 1.03, 1.5, 2)};
+  return {synth::expose(left.radiance, 1.0, synth::Imaging{}, 1), synth::expose(right.radiance, 1.03, synth::Imaging{}, 2)};
 }
 
 void BM_RenderStereoFrame(benchmark::State& state) {
@@ -88,7 +88,7 @@ const std::vector<Frame>& sequence(int w, int h) {
       const double t = 1.0 + i / 20.0;
       const auto l = synth::render_view(spec.scene, rig, [&](double s) { return path.T_world_body(s) * rig.T_body_left; }, t, {}, false);
       const auto r = synth::render_view(spec.scene, rig, [&](double s) { return path.T_world_body(s) * rig.T_body_right(); }, t, {}, false);
-      frames.push_back({synth::expose(l.radiance, 1.6, 1.5, 2 * i), synth::expose(r.radiance, 1.6 * 1.03, 1.5, 2 * i + 1),
+      frames.push_back({synth::expose(l.radiance, 1.6, synth::Imaging{}, 2 * i), synth::expose(r.radiance, 1.6 * 1.03, synth::Imaging{}, 2 * i + 1),
                         path.T_world_body(t) * rig.T_body_left});
     }
   }

@@ -8,6 +8,7 @@
 #include "host/io/results.hpp"
 #include "host/io/sequence.hpp"
 #include "tools/eval/evaluate.hpp"
+#include "tools/eval/thin_structures.hpp"
 
 using namespace thinobs;
 using namespace thinobs::eval;
@@ -261,4 +262,34 @@ TEST(Eval, GroundTruthScoredAgainstItselfIsPerfect) {
   EXPECT_EQ(js["sequences"]["cable"]["completeness"], j["completeness"]);
   plot(runs / "curves.png", {{"gt", j}}, "test");
   EXPECT_FALSE(cv::imread((runs / "curves.png").string()).empty());
+}
+
+TEST(Eval, CoveredCountsEdgePixelsNearAPredictionAtAnyDepth) {
+  FrameInput in = wire_frame();
+  in.disparity(3, 5) = 35.0f;  // near the wire, 15 px off: covered, not complete
+  Accumulator acc;
+  score_frame(in, geometry(), kVolume, acc);
+  EXPECT_EQ(acc.covered.back(), 0u) << "15 px is over every completeness tau";
+  EXPECT_EQ(acc.covered_any, 4u);
+  EXPECT_DOUBLE_EQ(to_json(acc, {}, false)["covered"].get<double>(), 4.0 / 32.0);
+}
+
+TEST(ThinStructures, ARodIsThinAWallsCornerIsNot) {
+  // Background at 10 px; a vertical rod 6 px wide at 30 px; a large box at 30 px.
+  cv::Mat1f d(80, 120, 10.0f);
+  d(cv::Rect(20, 5, 6, 70)) = 30.0f;
+  d(cv::Rect(60, 10, 50, 50)) = 30.0f;
+  d(cv::Rect(40, 60, 3, 3)) = std::numeric_limits<float>::infinity();  // unknown: left alone
+  const cv::Mat1b mask = thin_structure_mask(d);
+  EXPECT_EQ(cv::countNonZero(mask(cv::Rect(20, 10, 6, 60))), 360) << "the whole rod";
+  EXPECT_EQ(cv::countNonZero(mask(cv::Rect(55, 5, 60, 60))), 0) << "the box and its corners";
+  EXPECT_EQ(cv::countNonZero(mask(cv::Rect(0, 0, 18, 80))), 0) << "the background";
+  // Wider than the rule allows: not thin.
+  cv::Mat1f wide(80, 120, 10.0f);
+  wide(cv::Rect(20, 5, 16, 70)) = 30.0f;
+  EXPECT_EQ(cv::countNonZero(thin_structure_mask(wide)), 0);
+  // A step smaller than the rule's: not standing out.
+  cv::Mat1f flat(80, 120, 10.0f);
+  flat(cv::Rect(20, 5, 6, 70)) = 11.0f;
+  EXPECT_EQ(cv::countNonZero(thin_structure_mask(flat)), 0);
 }

@@ -10,6 +10,7 @@
 #include "tools/synth/render.hpp"
 #include "tools/synth/scenes.hpp"
 #include "tools/synth/sensors.hpp"
+#include "tools/synth/sequence_writer.hpp"
 
 using namespace thinobs;
 namespace fs = std::filesystem;
@@ -249,4 +250,89 @@ TEST(Synth, EveryListedKindRenders) {
     EXPECT_GT(hi - lo, 5) << k.name << " renders an image with content";
   }
   EXPECT_THROW(synth::make_scene("no_such_scene", 1, {}), std::invalid_argument);
+}
+
+TEST(Synth, StopsTurnsAndReversingKeepTheMotionConsistent) {
+  synth::TrajectoryParams p;
+  p.speed = 0.5, p.duration_s = 12;
+  using K = synth::MotionEvent::Kind;
+  p.events = {{K::stop, 1.0, 2.5, 0, 0.5}, {K::turn, 4.0, 3.0, 40, 0.5}, {K::reverse, 8.0, 2.0, 0, 0.5}};
+  const synth::Trajectory path(p);
+  // Standing still on a stop's hold: no speed, no shake, no turning, the same pose.
+  EXPECT_EQ(path.speed(2.0), 0.0);
+  EXPECT_LT(path.angular_velocity_body(2.0).norm(), 1e-12);
+  EXPECT_LT((path.T_world_body(1.6).translation() - path.T_world_body(2.9).translation()).norm(), 1e-9);
+  // The turn on the spot: the heading changes by its 40 degrees while the position stays.
+  const auto heading = [&](double t) {
+    const Eigen::Vector3d x = path.T_world_body(t).linear().col(0);
+    return std::atan2(x.y(), x.x());
+  };
+  EXPECT_NEAR(heading(6.5) - heading(4.5), 40 * M_PI / 180, 1e-9);
+  EXPECT_LT((path.T_world_body(4.6).translation() - path.T_world_body(6.4).translation()).norm(), 1e-9);
+  // Reversing: the body moves backwards along its own x axis.
+  const Eigen::Isometry3d T = path.T_world_body(9.0);
+  EXPECT_LT(T.linear().col(0).dot(path.velocity_world(9.0)), -0.3);
+  // Everywhere, velocity, acceleration and body rates are the poses' derivatives (what the IMU integrates).
+  const double h = 1e-4;
+  for (double t = 0.3; t < 11.7; t += 0.137) {
+    const Eigen::Vector3d v =
+        (path.T_world_body(t + h).translation() - path.T_world_body(t - h).translation()) / (2 * h);
+    EXPECT_LT((v - path.velocity_world(t)).norm(), 1e-5) << "t = " << t;
+    const Eigen::Vector3d a = (path.velocity_world(t + h) - path.velocity_world(t - h)) / (2 * h);
+    EXPECT_LT((a - path.acceleration_world(t)).norm(), 1e-4) << "t = " << t;
+    const Eigen::Matrix3d dR = path.T_world_body(t - h).linear().transpose() * path.T_world_body(t + h).linear();
+    const Eigen::AngleAxisd w(dR);
+    EXPECT_LT((w.angle() * w.axis() / (2 * h) - path.angular_velocity_body(t)).norm(), 1e-5) << "t = " << t;
+  }
+  p.events.push_back({K::stop, 9.5, 1.0, 0, 0.5});
+  EXPECT_THROW(synth::Trajectory{p}, std::invalid_argument) << "overlapping events";
+}
+
+TEST(Synth, ImagingTurnsRadianceIntoACamerasImage) {
+  cv::Mat1f radiance(120, 160, 100.0f);
+  const cv::Mat1f dim(120, 160, 30.0f);
+  synth::Imaging plain;
+  plain.read_noise = 0, plain.shot_noise = 0;
+  const cv::Mat1b flat = synth::expose(radiance, 1.0, plain, 1);
+  EXPECT_EQ(cv::norm(flat, cv::Mat1b(120, 160, uchar(100)), cv::NORM_INF), 0);
+  // A response curve of gamma 2.2 lifts the mid greys; the auto-exposure still finds its target mean.
+  synth::Imaging bent = plain;
+  bent.gamma = 2.2;
+  EXPECT_GT(cv::mean(synth::expose(radiance, 1.0, bent, 1))[0], 150);
+  EXPECT_NEAR(cv::mean(synth::expose(radiance, synth::exposure_gain(radiance, bent), bent, 1))[0], 110, 1.0);
+  EXPECT_NEAR(cv::mean(synth::expose(dim, synth::exposure_gain(dim, bent), bent, 1))[0], 110, 1.0);
+  // Vignetting darkens the corners, not the centre.
+  synth::Imaging lens = plain;
+  lens.vignetting = 0.4;
+  const cv::Mat1b v = synth::expose(radiance, 1.0, lens, 1);
+  EXPECT_NEAR(v(60, 80), 100, 1);
+  EXPECT_NEAR(v(0, 0), 60, 1);
+  // Noise: read noise of 2 grey levels shows as such.
+  synth::Imaging noisy = plain;
+  noisy.read_noise = 2;
+  cv::Scalar mean, sd;
+  cv::meanStdDev(synth::expose(radiance, 1.0, noisy, 1), mean, sd);
+  EXPECT_NEAR(sd[0], 2.0, 0.15);
+}
+
+TEST(Synth, ValidationSetNamesTheMissingPhotograph) {
+  try {
+    synth::validation_set({test::scratch("no_photos")});
+    FAIL() << "no photographs: must not build";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("building.jpg"), std::string::npos) << e.what();
+  }
+  // With every photograph there (any image will do), every entry is a scene the generator knows.
+  const fs::path dir = test::scratch("photos");
+  for (const char* name : {"building.jpg", "home.jpg", "baboon.jpg", "fruits.jpg", "graf1.png", "leuvenA.jpg", "board.jpg",
+                           "aero1.jpg", "stuff.jpg", "box_in_scene.png", "rubberwhale1.png", "basketball1.png",
+                           "squirrel_cls.jpg", "starry_night.jpg", "messi5.jpg", "1403715273262142976.png", "aloeL.jpg"})
+    fs::copy_file(test::data_dir() / "middlebury-aloe" / "aloeL.jpg", dir / name);
+  const auto set = synth::validation_set({dir});
+  EXPECT_GE(set.size(), 12u);
+  for (const auto& e : set) {
+    const synth::SceneSpec spec = synth::make_scene(e.options.scene, e.options.seed, e.options.variant);
+    EXPECT_FALSE(spec.description.empty()) << e.name;
+    EXPECT_NO_THROW(synth::Trajectory{spec.motion}) << e.name;
+  }
 }

@@ -14,52 +14,12 @@
 #include "tools/import_middlebury.hpp"
 #include "tools/progress.hpp"
 #include "tools/run.hpp"
-#include "tools/synth/sequence_writer.hpp"
+#include "tools/synth_cli.hpp"
 
 namespace fs = std::filesystem;
 using namespace thinobs;
 
 namespace {
-
-std::pair<int, int> parse_size(const std::string& s) {
-  int w = 0, h = 0;
-  char x = 0;
-  std::istringstream in(s);
-  if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w < 16 || h < 16 || w > 8192 || h > 8192)
-    throw CLI::ValidationError("--size", "expected WxH, e.g. 640x480, got '" + s + "'");
-  return {w, h};
-}
-
-int synth_command(const std::string& scene, std::uint64_t seed, const std::string& out, const std::string& size, int frames,
-                  bool list, const std::string& set, const synth::SceneVariant& variant, bool blur, bool no_imu_noise) {
-  if (list) {
-    for (const auto& k : synth::scene_kinds()) std::cout << k.name << "\n";
-    return 0;
-  }
-  if (out.empty()) throw CLI::RequiredError("-o");
-  if (!set.empty()) {
-    if (set != "standard") throw CLI::ValidationError("--set", "the only set is 'standard'");
-    const auto entries = synth::standard_set();
-    for (std::size_t i = 0; i < entries.size(); ++i) {
-      const auto& e = entries[i];
-      std::cerr << "[" << i + 1 << "/" << entries.size() << "] " << e.name << " (" << e.options.scene << ", "
-                << e.options.width << "x" << e.options.height << ")\n";
-      synth::write_sequence(e.options, fs::path(out) / e.name, cli::progress_line("  frames"));
-    }
-    return 0;
-  }
-  synth::SynthOptions o;
-  o.scene = scene;
-  o.seed = seed;
-  std::tie(o.width, o.height) = parse_size(size);
-  o.frames = frames;
-  o.variant = variant;
-  o.render.motion_blur = blur;
-  o.imu_noise = !no_imu_noise;
-  const int n = synth::write_sequence(o, out, cli::progress_line("synth " + scene));
-  std::cerr << "wrote " << n << " frames to " << out << "\n";
-  return 0;
-}
 
 int eval_command(const std::vector<std::string>& args, bool set, const std::string& json_file, const std::string& plot_file) {
   if (args.size() != 2) throw CLI::ValidationError("eval", "expected SEQ RUN (or --set SEQS RUNS)");
@@ -90,25 +50,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   // synth
-  auto* synth_cmd = app.add_subcommand("synth", "render a sequence with exact ground truth (DATA.md)");
-  std::string scene = "cable", out, size = "640x480", set, contrast, texture;
-  std::uint64_t seed = 1;
-  int frames = 0;
-  bool list = false, blur = false, no_imu_noise = false;
-  double speed = 0, thickness = 0;
-  synth_cmd->add_option("--scene", scene, "scene kind (see --list)");
-  synth_cmd->add_option("--seed", seed, "random seed: the same seed gives the same sequence");
-  synth_cmd->add_option("-o,--out", out, "output folder");
-  synth_cmd->add_option("--size", size, "image size WxH (320x240, 640x480, 1280x720, ...)");
-  synth_cmd->add_option("--frames", frames, "number of frames at 20 Hz (default: the scene's)");
-  synth_cmd->add_flag("--list", list, "print the scene kinds, one a line");
-  synth_cmd->add_option("--set", set, "render a whole set into -o: 'standard'");
-  synth_cmd->add_option("--speed", speed, "forward speed [m/s] (default: from the seed, 0.2-0.8)");
-  synth_cmd->add_option("--thickness-mm", thickness, "thickness of the thin obstacles [mm] (default: 2-15 from the seed)");
-  synth_cmd->add_option("--contrast", contrast, "obstacle against background: dark, light or low");
-  synth_cmd->add_option("--texture", texture, "an image file to paper the walls with");
-  synth_cmd->add_flag("--motion-blur", blur, "blur by the motion during a 12 ms exposure");
-  synth_cmd->add_flag("--no-imu-noise", no_imu_noise, "an ideal IMU (no noise, no bias)");
+  cli::SynthArgs synth_args;
+  auto* synth_cmd = cli::add_synth_command(app, synth_args);
 
   // eval
   auto* eval_cmd = app.add_subcommand("eval", "score a run against a sequence's ground truth (EVAL.md)");
@@ -171,19 +114,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*synth_cmd) {
-      synth::SceneVariant v;
-      if (speed > 0) v.speed = speed;
-      if (thickness > 0) v.thickness_mm = thickness;
-      if (!contrast.empty()) {
-        if (contrast == "dark") v.contrast = synth::Contrast::dark;
-        else if (contrast == "light") v.contrast = synth::Contrast::light;
-        else if (contrast == "low") v.contrast = synth::Contrast::low;
-        else throw CLI::ValidationError("--contrast", "expected dark, light or low");
-      }
-      v.texture_file = texture;
-      return synth_command(scene, seed, out, size, frames, list, set, v, blur, no_imu_noise);
-    }
+    if (*synth_cmd) return cli::synth_command(synth_args);
     if (*eval_cmd) return eval_command(eval_args, eval_set, json_file, plot_file);
     if (*sgbm_cmd) {
       const Sequence seq = Sequence::open(sgbm_seq);

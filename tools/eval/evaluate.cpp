@@ -104,6 +104,7 @@ json to_json(const Accumulator& a, const AlarmScore& alarms, bool has_alarm_trut
     comp[key] = a.edge_pixels ? json(static_cast<double>(a.covered[k]) / a.edge_pixels) : json(nullptr);
   }
   j["completeness"] = comp;
+  j["covered"] = a.edge_pixels ? json(static_cast<double>(a.covered_any) / a.edge_pixels) : json(nullptr);
   const auto depth = [](const ErrorStats& s) {
     return json{{"count", s.count()}, {"median", opt(s.median())}, {"lt1", opt(s.share_below(1))}, {"lt3", opt(s.share_below(3))}};
   };

@@ -86,6 +86,7 @@ void Accumulator::merge(const Accumulator& o) {
   frames_scored += o.frames_scored;
   for (std::size_t k = 0; k < tp.size(); ++k) tp[k] += o.tp[k], fp[k] += o.fp[k], fn[k] += o.fn[k], tn[k] += o.tn[k];
   edge_pixels += o.edge_pixels;
+  covered_any += o.covered_any;
   for (std::size_t k = 0; k < covered.size(); ++k) covered[k] += o.covered[k];
   obstacle.merge(o.obstacle);
   background.merge(o.background);
@@ -188,6 +189,7 @@ void score_frame(const FrameInput& in, const RectifiedGeometry& geometry, const 
       }
       for (std::size_t k = 0; k < ctaus.size(); ++k)
         if (best < ctaus[k]) ++acc.covered[k];
+      if (best < kInf) ++acc.covered_any;
       if (volume.contains(back_project_gt(geometry, x, y, gt(y, x)))) {
         ++acc.volume_pixels;
         if (labelled_near(x, y)) ++acc.volume_recalled;

@@ -41,6 +41,9 @@ struct Accumulator {
   // Section 2.
   std::uint64_t edge_pixels = 0;
   std::vector<std::uint64_t> covered;  // per completeness tau
+  // ... and at any depth ("covered": completeness at an infinite tau), which
+  // tells an edge that was missed from one given a wrong depth.
+  std::uint64_t covered_any = 0;
   // Section 3.
   ErrorStats obstacle, background;
   // Section 4.

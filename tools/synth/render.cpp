@@ -145,15 +145,29 @@ ViewRender render_view(const Scene& scene, const CameraRig& rig,
         for (int sy = 0; sy < n; ++sy)
           for (int sx = 0; sx < n; ++sx) {
             const Pose& p = poses[(sy * n + sx) % n_poses];
-            const Vector3d dir = p.R * Vector3d((x + (sx + 0.5) / n - 0.5 - rig.cx) / rig.f,
-                                                (y + (sy + 0.5) / n - 0.5 - rig.cy) / rig.f, 1.0);
+            double jx = 0.5, jy = 0.5;
+            if (opt.jitter) {
+              const std::uint64_t cell = static_cast<std::uint64_t>(y) * W + x;
+              jx = hash01(cell, sy * n + sx, 11), jy = hash01(cell, sy * n + sx, 12);
+            }
+            const Vector3d dir = p.R * Vector3d((x + (sx + jx) / n - 0.5 - rig.cx) / rig.f,
+                                                (y + (sy + jy) / n - 0.5 - rig.cy) / rig.f, 1.0);
             Hit hit;
             if (!scene.trace(p.origin, dir, hit, &cand)) continue;  // nothing: black
             const Object& o = scene.objects[hit.object];
             Vector3d nrm = hit.normal;
             if (nrm.dot(dir) > 0) nrm = -nrm;
             const double lambert = std::max(0.0, -nrm.dot(light.direction));
-            sum += light.exposure * o.texture.albedo(hit.uv) * (light.ambient + light.diffuse * lambert);
+            double irradiance = light.ambient + light.diffuse * lambert;
+            if (!light.lamps.empty()) {
+              const Vector3d at = p.origin + hit.t * dir;
+              for (const Vector3d& lamp : light.lamps) {
+                const Vector3d to = lamp - at;
+                const double d2 = to.squaredNorm();
+                irradiance += light.lamp_power * std::max(0.0, nrm.dot(to)) / (d2 * std::sqrt(d2));
+              }
+            }
+            sum += light.exposure * o.texture.albedo(hit.uv) * irradiance;
             if (o.role == Role::thin) {
               ++thin_hits;
               thin_depth += hit.t;

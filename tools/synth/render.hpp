@@ -32,6 +32,10 @@ struct RenderOptions {
   int thin_samples = 8;   // per axis in pixels that a thin obstacle comes near
   bool motion_blur = false;
   double exposure_s = 0.012;
+  // Sample positions jittered inside their cells of the n x n grid (a fixed
+  // pattern per pixel) rather than at the cells' centres: another renderer's
+  // anti-aliasing.
+  bool jitter = false;
 };
 
 struct ViewRender {

@@ -60,6 +60,10 @@ struct Light {
   Eigen::Vector3d direction = Eigen::Vector3d(0.3, 0.2, -1).normalized();  // where the light travels
   double ambient = 0.45, diffuse = 0.55;
   double exposure = 235;  // grey level of a white surface lit head-on
+  // Lamps (points, world frame): each adds lamp_power x cos(incidence) / d^2
+  // of the light above, d in metres; no shadows.
+  std::vector<Eigen::Vector3d> lamps;
+  double lamp_power = 0;
 };
 
 struct Scene {

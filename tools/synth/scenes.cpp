@@ -35,8 +35,18 @@ struct Builder {
     return mm / 2000.0;
   }
 
+  // One of the photographs, tiled at `metres` per image width.
+  Texture photo(double metres) {
+    const std::string& file = variant.photos[static_cast<std::size_t>(pick(static_cast<int>(variant.photos.size())))];
+    return Texture::from_image(file, metres);
+  }
+
   Texture wall_texture() {
-    if (!variant.texture_file.empty()) return Texture::from_image(variant.texture_file, uniform(0.8, 1.6));
+    if (!variant.photos.empty()) {
+      const Texture t = photo(uniform(0.8, 1.6));
+      wall_albedo = t.mean_albedo();
+      return t;
+    }
     wall_albedo = uniform(0.4, 0.6);
     switch (pick(3)) {
       case 0: return Texture::noise(wall_albedo, uniform(0.15, 0.3), uniform(0.05, 0.2), seed());
@@ -47,6 +57,7 @@ struct Builder {
 
   // Darker or lighter than the wall behind, sometimes of low contrast.
   Texture obstacle_texture() {
+    if (variant.obstacle_albedo) return Texture::noise(*variant.obstacle_albedo, 0.03, 0.02, seed());
     const Contrast c = variant.contrast ? *variant.contrast : static_cast<Contrast>(pick(3));
     double a = 0;
     switch (c) {
@@ -69,6 +80,12 @@ struct Builder {
     m.bob_m = uniform(0.0005, 0.002);
     m.seed = seed();
     spec.frames = std::clamp(static_cast<int>(std::lround(20.0 * approach_m / m.speed)), 40, 120);
+    // The events' time on top: a stop or a turn stands still, reversing also drives the lost way again.
+    m.events = variant.events;
+    for (const MotionEvent& e : m.events) {
+      const double lost = e.duration_s - std::min(e.ramp_s, e.duration_s / 2);
+      spec.frames += static_cast<int>(std::lround(20.0 * (e.kind == MotionEvent::Kind::reverse ? 2 : 1) * lost));
+    }
   }
 
   // Builds the path, then the corridor around where it ends.
@@ -80,8 +97,10 @@ struct Builder {
     width = uniform(2.0, 3.0);
     Scene& s = spec.scene;
     const Texture walls = wall_texture();
-    const Texture floor = pick(2) ? Texture::noise(uniform(0.3, 0.5), uniform(0.05, 0.12), uniform(0.1, 0.4), seed())
-                                  : Texture::checker(uniform(0.35, 0.5), uniform(0.03, 0.08), uniform(0.3, 0.6));
+    const Texture floor =
+        !variant.photos.empty() ? photo(uniform(1.0, 2.5))
+        : pick(2)               ? Texture::noise(uniform(0.3, 0.5), uniform(0.05, 0.12), uniform(0.1, 0.4), seed())
+                                : Texture::checker(uniform(0.35, 0.5), uniform(0.03, 0.08), uniform(0.3, 0.6));
     s.add_plane({Vector3d::Zero(), Vector3d::UnitZ(), Vector3d::UnitX(), Vector3d::UnitY()}, floor, Role::floor);
     s.add_plane({Vector3d(0, 0, kCeiling), -Vector3d::UnitZ(), Vector3d::UnitX(), Vector3d::UnitY()},
                 Texture::noise(0.75, 0.04, 0.5, seed()), Role::large);
@@ -92,6 +111,12 @@ struct Builder {
     s.light.direction = Vector3d(uniform(-0.4, 0.4), uniform(-0.4, 0.4), -1).normalized();
     s.light.ambient = uniform(0.35, 0.5);
     s.light.diffuse = 1.0 - s.light.ambient;
+    if (variant.lamps) {  // a row of ceiling lamps down the corridor, 1.5-3 m apart
+      const double spacing = uniform(1.5, 3.0), side = uniform(-0.3, 0.3);
+      for (double x = -2; x < cam_end_x + end_wall_ahead; x += spacing) s.light.lamps.emplace_back(x, side, kCeiling - 0.05);
+      s.light.lamp_power = uniform(0.8, 2.0);
+      s.light.ambient *= 0.6, s.light.diffuse *= 0.6;
+    }
   }
 
   // Boxes along the walls, outside the robot's path.
@@ -102,8 +127,13 @@ struct Builder {
       const double y = side * (width / 2 - half.y() - uniform(0.0, 0.15));
       if (std::abs(y) - half.y() < 0.55) continue;  // keep the path clear
       Box b{Vector3d(uniform(x_from, x_to), y, half.z()), half, Eigen::Matrix3d::Identity()};
-      spec.scene.add_box(b, Texture::noise(uniform(0.25, 0.7), uniform(0.1, 0.3), uniform(0.03, 0.1), seed()));
+      spec.scene.add_box(b, box_texture());
     }
+  }
+
+  Texture box_texture() {
+    if (!variant.photos.empty()) return photo(uniform(0.3, 0.8));
+    return Texture::noise(uniform(0.25, 0.7), uniform(0.1, 0.3), uniform(0.03, 0.1), seed());
   }
 
   double obstacle_x() { return cam_end_x + uniform(0.5, 0.7); }
@@ -115,7 +145,10 @@ struct Builder {
     corridor(uniform(4, 7));
     return obstacle_x();
   }
-  double obstacle_height() { return kCameraHeight + uniform(-0.15, 0.17); }
+  double obstacle_height() {
+    const double drawn = uniform(-0.15, 0.17);  // drawn either way, so that the rest of the scene stays the same
+    return kCameraHeight + (variant.height_offset_m ? *variant.height_offset_m : drawn);
+  }
 };
 
 Vector3d catenary_point(const Vector3d& a, const Vector3d& b, double sag, double s) {
@@ -217,9 +250,24 @@ const std::map<std::string, Build>& builders() {
            const Vector3d half(b.uniform(0.05, 0.3), b.uniform(0.05, 0.3), b.uniform(0.05, 0.4));
            Box box{Vector3d(x + b.uniform(0.3, 2.0), b.uniform(-b.width / 2, b.width / 2), half.z() + b.uniform(0, 0.8)), half,
                    Eigen::AngleAxisd(b.uniform(-0.6, 0.6), Vector3d::UnitZ()).toRotationMatrix()};
-           b.spec.scene.add_box(box, Texture::noise(b.uniform(0.15, 0.85), b.uniform(0.1, 0.35), b.uniform(0.02, 0.1), b.seed()));
+           b.spec.scene.add_box(box, b.variant.photos.empty() ? Texture::noise(b.uniform(0.15, 0.85), b.uniform(0.1, 0.35),
+                                                                               b.uniform(0.02, 0.1), b.seed())
+                                                              : b.photo(b.uniform(0.2, 0.6)));
          }
          b.spec.description = "several wires at different depths before a cluttered background";
+       }},
+      {"fence",
+       [](Builder& b) {
+         const double x = b.approach(), r = b.radius(), spacing = b.uniform(0.08, 0.16);
+         const double top = b.uniform(0.7, 1.0), half = b.uniform(0.5, 0.9), centre = b.uniform(-0.2, 0.2);
+         const Texture t = b.obstacle_texture();
+         // Bars of equal thickness at equal spacing: every bar matches every other.
+         for (double y = centre - half; y <= centre + half; y += spacing)
+           b.spec.scene.add_cylinder({Vector3d(x, y, 0), Vector3d(x, y, top), r}, t);
+         b.spec.scene.add_cylinder({Vector3d(x, centre - half, top), Vector3d(x, centre + half, top), r * 1.5}, t);
+         b.spec.scene.add_cylinder({Vector3d(x, centre - half, 0.1), Vector3d(x, centre + half, 0.1), r * 1.5}, t);
+         b.side_boxes(4, 0, x + 3);
+         b.spec.description = "a fence of thin vertical bars at equal spacing across the path";
        }},
       {"corridor",
        [](Builder& b) {

@@ -19,7 +19,17 @@ struct SceneVariant {
   std::optional<double> speed;         // m/s
   std::optional<double> thickness_mm;  // of the thin obstacles
   std::optional<Contrast> contrast;
-  std::string texture_file;            // an image to paper the corridor walls with
+  std::optional<double> obstacle_albedo;  // the thin obstacles' albedo (0..1), instead of the contrast's
+  // m: the thin obstacles' height above (+) or below (-) the camera's: a
+  // cable's middle, a catenary's lowest point, every wire of multi_wire.
+  std::optional<double> height_offset_m;
+  // m: the thin obstacle's height above (+) or below (-) the camera's: a
+  // cable's middle, a catenary's lowest point, the first of several wires.
+  // Photographs (image files) to paper the walls, the floor and the boxes
+  // with, one picked per surface by the seed; empty: procedural textures.
+  std::vector<std::string> photos;
+  bool lamps = false;                  // ceiling lamps beside the directional light
+  std::vector<MotionEvent> events;     // stops, turns on the spot, reversing (trajectory.hpp)
 };
 
 struct SceneSpec {

@@ -1,5 +1,6 @@
 #include "tools/synth/sensors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -67,7 +68,9 @@ std::vector<PoseSample> simulate_odometry(const Trajectory& path, double rate_hz
       p.T.translation() = Vector3d(x, y, 0);
       out.push_back(p);
     }
-    const double v = path.speed(t) * (1 + scale_error) + 0.01 * n01(rng);
+    // Encoders read nothing at rest: their noise fades below 5 cm/s.
+    const double moving = std::min(1.0, std::abs(path.speed(t)) / 0.05);
+    const double v = path.speed(t) * (1 + scale_error) + 0.01 * n01(rng) * moving;
     const double w = path.yaw_rate(t) + yaw_bias + 0.005 * n01(rng);
     x += v * std::cos(yaw) * step;
     y += v * std::sin(yaw) * step;

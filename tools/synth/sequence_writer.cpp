@@ -4,6 +4,7 @@
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
+#include "host/error.hpp"
 #include "host/io/csv.hpp"
 #include "host/io/pfm.hpp"
 #include "host/io/sensor_yaml.hpp"
@@ -16,12 +17,6 @@ namespace {
 
 constexpr Timestamp kStartTime = 1'000'000'000'000'000'000;  // ns of trajectory time 0
 constexpr double kFrameRate = 20.0;
-
-// Box-Muller from two counter-based uniforms: the same noise on any thread count.
-double gaussian(std::uint64_t seed, std::uint64_t index) {
-  const double u1 = std::max(1e-12, hash01(seed, index, 1)), u2 = hash01(seed, index, 2);
-  return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
-}
 
 std::string pose_row(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.linear());
@@ -48,17 +43,6 @@ std::vector<Vector3d> thin_points(const Scene& scene) {
 }
 
 }  // namespace
-
-cv::Mat1b expose(const cv::Mat1f& radiance, double gain, double noise_sigma, std::uint64_t seed) {
-  cv::Mat1b out(radiance.size());
-  for (int y = 0; y < radiance.rows; ++y)
-    for (int x = 0; x < radiance.cols; ++x) {
-      const double v = radiance(y, x) * gain;
-      const double sigma = std::sqrt(noise_sigma * noise_sigma + 0.01 * v);  // read + shot noise
-      out(y, x) = cv::saturate_cast<uchar>(std::lround(v + sigma * gaussian(seed, std::uint64_t(y) * radiance.cols + x)));
-    }
-  return out;
-}
 
 FrameTruth frame_truth(const ViewRender& left, const Scene& scene, const CameraRig& rig,
                        const Eigen::Isometry3d& T_world_cam, const Volume& volume, Timestamp t) {
@@ -176,11 +160,11 @@ int write_sequence(const SynthOptions& opt, const fs::path& out, const Progress&
     const ViewRender right = render_view(spec.scene, rig, right_pose, t, opt.render, false);
     // Auto-exposure, set once on the first frame as a camera would lock it:
     // the mean grey level lands near 110.
-    if (i == 0) gain = std::clamp(110.0 / std::max(1.0, cv::mean(left.radiance)[0]), 0.7, 3.0);
+    if (i == 0) gain = exposure_gain(left.radiance, opt.imaging);
     const std::uint64_t noise_seed = opt.seed * 1000003 + static_cast<std::uint64_t>(i) * 2;
-    cv::imwrite((mav / "cam0" / "data" / name).string(), expose(left.radiance, gain, opt.noise_sigma, noise_seed));
+    cv::imwrite((mav / "cam0" / "data" / name).string(), expose(left.radiance, gain, opt.imaging, noise_seed));
     cv::imwrite((mav / "cam1" / "data" / name).string(),
-                expose(right.radiance, gain * opt.right_gain, opt.noise_sigma, noise_seed + 1));
+                expose(right.radiance, gain * opt.imaging.right_gain, opt.imaging, noise_seed + 1));
     const FrameTruth ft = frame_truth(left, spec.scene, rig, left_pose(t), volume, ts);
     pfm::write(out / "gt" / "disparity" / (std::to_string(ts) + ".pfm"), ft.disparity);
     cv::imwrite((out / "gt" / "obstacle" / name).string(), ft.obstacle);
@@ -194,7 +178,7 @@ int write_sequence(const SynthOptions& opt, const fs::path& out, const Progress&
   return frames;
 }
 
-std::vector<StandardEntry> standard_set() {
+std::vector<SetEntry> standard_set() {
   struct Row {
     const char* name;
     const char* scene;
@@ -221,7 +205,7 @@ std::vector<StandardEntry> standard_set() {
       {"cable_hd", "cable", 23, 1280, 720, 0.5, 3, Contrast::light, false},
       {"branch_hd_low", "branch", 24, 1280, 720, 0.45, 6, Contrast::low, false},
   };
-  std::vector<StandardEntry> out;
+  std::vector<SetEntry> out;
   for (const Row& r : rows) {
     SynthOptions o;
     o.scene = r.scene;
@@ -231,6 +215,105 @@ std::vector<StandardEntry> standard_set() {
     o.variant.thickness_mm = r.thickness_mm;
     o.variant.contrast = r.contrast;
     o.render.motion_blur = r.blur;
+    out.push_back({r.name, o});
+  }
+  return out;
+}
+
+std::vector<fs::path> default_photo_dirs() {
+  return {"/usr/share/doc/opencv-doc/examples/data", "tests/data/euroc-v1-01-excerpt/mav0/cam0/data",
+          "tests/data/middlebury-aloe"};
+}
+
+std::vector<SetEntry> validation_set(const std::vector<fs::path>& photo_dirs) {
+  // Real photographs: outdoor and indoor scenes, objects, a painting, a
+  // EuRoC frame and a Middlebury view.
+  static const char* const kPhotos[] = {
+      "building.jpg",  "home.jpg",          "baboon.jpg",     "fruits.jpg",      "graf1.png",
+      "leuvenA.jpg",   "board.jpg",         "aero1.jpg",      "stuff.jpg",       "box_in_scene.png",
+      "rubberwhale1.png", "basketball1.png", "squirrel_cls.jpg", "starry_night.jpg", "messi5.jpg",
+      "1403715273262142976.png", "aloeL.jpg"};
+  std::vector<std::string> photos;
+  for (const char* name : kPhotos) {
+    std::string found;
+    for (const fs::path& d : photo_dirs)
+      if (fs::is_regular_file(d / name)) {
+        found = (d / name).string();
+        break;
+      }
+    if (found.empty())
+      throw InputError::at(name, 0, "validation-set photograph not found in the photo folders (Debian's opencv-doc "
+                                    "package has most of them: apt-get install opencv-doc; --photos DIR names others)");
+    photos.push_back(found);
+  }
+  using K = MotionEvent::Kind;
+  struct Row {
+    const char* name;
+    const char* scene;
+    std::uint64_t seed;
+    int w, h;
+    double speed, thickness_mm;
+    std::optional<Contrast> contrast;
+    std::optional<double> albedo, height_offset;
+    bool photos, lamps;
+    Imaging imaging;
+    bool jitter, blur;
+    double exposure_ms;
+    std::vector<MotionEvent> events;
+    int frames;  // 0: the scene's own count
+  };
+  // Imaging: read noise, shot noise, mean grey, gamma, vignetting, lens blur, right gain, JPEG quality.
+  const Row rows[] = {
+      {"cable_6cm_above", "cable", 201, 640, 480, 0.5, 2.7, {}, 0.15, 0.06, true, false,
+       {2.0, 0.02, 100, 2.2, 0.35, 0.6, 0.97, 0}, true, false, 12, {}, 0},
+      {"cable_5cm_below_jpeg", "cable", 202, 640, 480, 0.6, 4, {}, 0.85, -0.05, true, true,
+       {1.5, 0.015, 120, 1.8, 0.2, 0.5, 1.05, 85}, false, false, 12, {}, 0},
+      {"cable_low_contrast_dim", "cable", 203, 640, 480, 0.4, 3, Contrast::low, {}, 0.2, false, true,
+       {2.5, 0.02, 70, 2.2, 0.3, 0.5, 1.0, 0}, true, false, 12, {}, 0},
+      {"cable_9cm_below_hd", "cable", 204, 1280, 720, 0.45, 2, {}, 0.1, -0.09, true, false,
+       {1.8, 0.02, 110, 2.2, 0.25, 0.8, 1.02, 0}, true, false, 12, {}, 0},
+      {"catenary_fast_blur", "catenary", 205, 640, 480, 0.8, 6, {}, 0.2, {}, true, false,
+       {1.5, 0.01, 110, 2.0, 0.2, 0.4, 1.0, 0}, false, true, 20, {}, 0},
+      {"fence", "fence", 206, 640, 480, 0.4, 8, Contrast::dark, {}, {}, true, false,
+       {1.8, 0.015, 105, 2.2, 0.3, 0.5, 0.98, 0}, true, false, 12, {}, 0},
+      {"pole_grey_jpeg", "pole", 207, 640, 480, 0.35, 5, {}, 0.3, {}, false, true,
+       {1.5, 0.01, 110, 1.0, 0.15, 0.3, 1.03, 90}, false, false, 12, {}, 0},
+      {"branch_photo", "branch", 208, 640, 480, 0.5, 7, {}, 0.25, {}, true, false,
+       {2.0, 0.02, 115, 2.2, 0.3, 0.7, 1.0, 0}, true, false, 12, {}, 0},
+      {"floor_cord_light", "floor_cord", 209, 640, 480, 0.3, 4, Contrast::light, {}, {}, true, false,
+       {1.5, 0.01, 125, 2.2, 0.2, 0.5, 1.04, 0}, false, false, 12, {}, 0},
+      {"clutter_hd", "multi_wire", 210, 1280, 720, 0.5, 3, Contrast::dark, {}, {}, true, true,
+       {2.0, 0.02, 100, 2.0, 0.25, 0.7, 1.0, 0}, true, false, 12, {}, 0},
+      {"corridor_stop_turn_reverse", "corridor", 211, 640, 480, 0.5, 5, {}, {}, {}, true, false,
+       {1.8, 0.015, 110, 2.2, 0.3, 0.5, 1.0, 0}, true, false, 12,
+       {{K::stop, 1.0, 4.0, 0, 0.5}, {K::turn, 6.0, 4.0, 35, 0.5}, {K::reverse, 11.0, 2.5, 0, 0.5}}, 0},
+      {"cable_stop_and_stand", "cable", 212, 640, 480, 0.4, 5, {}, 0.12, 0.12, true, false,
+       {1.5, 0.01, 110, 2.2, 0.25, 0.5, 1.0, 0}, false, false, 12,
+       {{K::stop, 1.5, 2.5, 0, 0.5}, {K::stop, 5.6, 10.0, 0, 0.6}}, 150},
+      {"pole_reverse", "pole", 213, 640, 480, 0.5, 8, {}, 0.7, {}, true, false,
+       {2.0, 0.02, 100, 1.8, 0.3, 0.6, 0.97, 0}, true, false, 12, {{K::reverse, 1.8, 2.5, 0, 0.5}}, 0},
+      {"corridor_dim_stop_jpeg", "corridor", 214, 640, 480, 0.3, 5, {}, {}, {}, false, true,
+       {2.5, 0.02, 80, 1.0, 0.4, 0.5, 1.02, 80}, false, false, 12, {{K::stop, 2.0, 5.0, 0, 0.7}}, 0},
+  };
+  std::vector<SetEntry> out;
+  for (const Row& r : rows) {
+    SynthOptions o;
+    o.scene = r.scene;
+    o.seed = r.seed;
+    o.width = r.w, o.height = r.h;
+    o.frames = r.frames;
+    o.variant.speed = r.speed;
+    o.variant.thickness_mm = r.thickness_mm;
+    o.variant.contrast = r.contrast;
+    o.variant.obstacle_albedo = r.albedo;
+    o.variant.height_offset_m = r.height_offset;
+    if (r.photos) o.variant.photos = photos;
+    o.variant.lamps = r.lamps;
+    o.variant.events = r.events;
+    o.imaging = r.imaging;
+    o.render.jitter = r.jitter;
+    o.render.motion_blur = r.blur;
+    o.render.exposure_s = r.exposure_ms / 1000.0;
     out.push_back({r.name, o});
   }
   return out;

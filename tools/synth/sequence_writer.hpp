@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/synth/imaging.hpp"
 #include "tools/synth/render.hpp"
 #include "tools/synth/scenes.hpp"
 #include "tools/synth/sensors.hpp"
@@ -20,9 +21,8 @@ struct SynthOptions {
   int frames = 0;  // 0: the scene's own count
   SceneVariant variant;
   RenderOptions render;
+  Imaging imaging;
   bool imu_noise = true;
-  double noise_sigma = 1.5;    // grey levels of sensor read noise (plus shot noise)
-  double right_gain = 1.03;    // the right camera is a little brighter
 };
 
 using Progress = std::function<void(int done, int total)>;
@@ -30,12 +30,24 @@ using Progress = std::function<void(int done, int total)>;
 // Writes the sequence into `out` (created). Returns the number of frames.
 int write_sequence(const SynthOptions& options, const std::filesystem::path& out, const Progress& progress = {});
 
-struct StandardEntry {
+struct SetEntry {
   std::string name;
   SynthOptions options;
 };
-// The standard set: every scene kind, 12+ sequences, two at 1280x720.
-std::vector<StandardEntry> standard_set();
+// The standard set: every scene kind, 12+ sequences, two at 1280x720. Every
+// default is tuned on it.
+std::vector<SetEntry> standard_set();
+// The validation set: other seeds, and images formed otherwise (real
+// photographs as textures, response curves, vignetting, lens blur, noise,
+// JPEG, jittered anti-aliasing, lamps, longer exposures), obstacles of other
+// colours and diameters, horizontal cables near the camera's height, stops,
+// turns on the spot and reversing. Nothing is tuned on it. Its photographs
+// are looked up by name in `photo_dirs` (the first that has each); a missing
+// one throws InputError naming it.
+std::vector<SetEntry> validation_set(const std::vector<std::filesystem::path>& photo_dirs);
+// Where validation_set looks by default: Debian's opencv-doc images and the
+// repository's EuRoC frames (relative to the repository's root).
+std::vector<std::filesystem::path> default_photo_dirs();
 
 // Ground truth of one left view (exposed for tests).
 struct FrameTruth {
@@ -45,8 +57,5 @@ struct FrameTruth {
 };
 FrameTruth frame_truth(const ViewRender& left, const Scene& scene, const CameraRig& rig,
                        const Eigen::Isometry3d& T_world_cam, const Volume& volume, Timestamp t);
-
-// The grey image a camera would give: gain, read and shot noise, 8 bits.
-cv::Mat1b expose(const cv::Mat1f& radiance, double gain, double noise_sigma, std::uint64_t seed);
 
 }  // namespace thinobs::synth

@@ -98,6 +98,11 @@ double Texture::albedo(const Eigen::Vector2d& uv) const {
   return clamp01(base + contrast * pattern);
 }
 
+double Texture::mean_albedo() const {
+  if (kind != Kind::image) return base;
+  return clamp01(base + contrast * (cv::mean(*image)[0] * 2 - 1));
+}
+
 Texture Texture::uniform(double base) { return Texture{Kind::uniform, base, 0, 1, 1, {}}; }
 Texture Texture::noise(double base, double contrast, double scale, std::uint64_t seed) {
   return Texture{Kind::noise, base, contrast, scale, seed, {}};

@@ -19,6 +19,7 @@ struct Texture {
   std::shared_ptr<const cv::Mat> image;  // CV_32F grey 0..1, for Kind::image
 
   double albedo(const Eigen::Vector2d& uv) const;
+  double mean_albedo() const;  // over the pattern (for an image: its mean grey)
 
   static Texture uniform(double base);
   static Texture noise(double base, double contrast, double scale, std::uint64_t seed);

@@ -8,6 +8,20 @@
 
 namespace thinobs::synth {
 
+// A change of the driving, at a time of the run: a stop, a turn on the spot
+// (the speed goes to zero, the heading turns by yaw_deg, the speed comes back)
+// or a stretch driven backwards. The speed ramps over ramp_s at each end with
+// a smooth step whose first and second derivatives vanish there, so that the
+// accelerations and the IMU stay consistent with the poses. Vibration and
+// bobbing fade with the speed on a stop or a turn: a robot at rest does not shake.
+struct MotionEvent {
+  enum class Kind { stop, turn, reverse };
+  Kind kind = Kind::stop;
+  double start_s = 0, duration_s = 2;  // the whole event, ramps included
+  double yaw_deg = 0;                  // turn: the heading's change
+  double ramp_s = 0.5;
+};
+
 struct TrajectoryParams {
   double speed = 0.5;            // mean forward speed [m/s]
   double speed_variation = 0.1;  // relative amplitude of the speed's swing
@@ -17,6 +31,7 @@ struct TrajectoryParams {
   double bob_m = 0.001;          // vertical shake
   double duration_s = 3;
   std::uint64_t seed = 1;        // phases of the oscillations
+  std::vector<MotionEvent> events;  // in time order, not overlapping
 };
 
 class Trajectory {
@@ -35,6 +50,17 @@ class Trajectory {
   struct Angles {
     double yaw, pitch, roll, dyaw, dpitch, droll;
   };
+  // The events' effect at t: the speed's factor (1 driving, 0 stopped, -1
+  // backwards) with its derivative; the driving time (its derivative is the
+  // speed's factor), which the steering runs on; the shake's factor with two
+  // derivatives; the heading turned on the spot so far, with its rate.
+  struct Envelope {
+    double speed = 1, dspeed = 0;
+    double driving_time = 0;
+    double shake = 1, dshake = 0, ddshake = 0;
+    double turned = 0, dturned = 0;
+  };
+  Envelope envelope(double t) const;
   Angles angles(double t) const;
   double z(double t, int derivative) const;
   Eigen::Vector2d planar_position(double t) const;
