@@ -32,8 +32,9 @@ class Backend {
   // Returns whether it will; by default not. Every backend takes such maps.
   virtual bool keep_pixels_on_device(bool /*wanted*/) { return false; }
   virtual void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out) = 0;
+  // With params.max_listed > 0, `listed` gets the candidates' positions (SearchParams).
   virtual void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
-                      std::vector<SearchResult>& out) = 0;
+                      std::vector<SearchResult>& out, std::vector<float>* listed = nullptr) = 0;
 };
 
 // The names make_backend takes.

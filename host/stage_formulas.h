@@ -13,6 +13,7 @@
 
 #ifdef __cplusplus
 #include <cmath>
+static_assert(sizeof(long) == 8, "OpenCL C's long is 64 bits: the host's must be too");
 #define THINOBS_SQRT sqrt
 #define THINOBS_FABS fabs
 #define THINOBS_GENERIC template <class Real>
@@ -20,6 +21,7 @@
 #define THINOBS_PICK(c, a, b) pick(c, a, b)
 namespace thinobs::formulas {
 using std::fabs;  // with xsimd's, found by argument for lanes
+using std::floor;
 using std::sqrt;
 inline float pick(bool c, float a, float b) { return c ? a : b; }
 template <class Mask, class Batch>  // xsimd lanes: their select, found by argument
@@ -69,6 +71,35 @@ static inline void subpixel_offset(int dog, int left, int right, int up, int dow
       *dy = ox * ox * oy / d2;
     }
   }
+}
+
+/* A thin structure's flanks. The DoG of a line narrower than the blur has a
+ * crossing on either side of it, a few pixels apart, with gradients of
+ * opposite direction; its gradient is weaker than a step's of the same
+ * contrast by about the line's width over the blur (a pixel-wide line's is a
+ * third), so a threshold set for steps loses wires first. A crossing whose
+ * first crossing along its gradient line, either way within THINOBS_LINE_REACH
+ * px, is such a partner counts 3 times as strong (THINOBS_LINE_BOOST_SQ on
+ * squared magnitudes) against both thresholds. The walk
+ * takes the steps d = 1, 2, ... at the pixel floor(d n + 1/2) from the pixel,
+ * n the unit gradient (line_direction once, line_offset a step); the partner
+ * test is in integers (gradients in the edges stage's units). */
+#define THINOBS_LINE_REACH 8
+#define THINOBS_LINE_BOOST_SQ 9 /* the boost, 3, squared: on squared magnitudes */
+
+static inline void line_direction(int gx, int gy, float* nx, float* ny) {
+  const float m = THINOBS_SQRT((float)(gx * gx + gy * gy));
+  *nx = (float)gx / m;
+  *ny = (float)gy / m;
+}
+static inline int line_offset(int d, float n) { return (int)floor((float)d * n + 0.5f); }
+
+/* Opposite directions within about 37 degrees (cos <= -0.8), magnitudes
+ * within a factor 2.5 either way. */
+static inline int line_partners(int gx, int gy, int qgx, int qgy) {
+  const long m2 = (long)gx * gx + (long)gy * gy, q2 = (long)qgx * qgx + (long)qgy * qgy;
+  const long dot = (long)gx * qgx + (long)gy * qgy;
+  return dot < 0 && 25 * dot * dot >= 16 * m2 * q2 && 25 * q2 >= 4 * m2 && 4 * q2 <= 25 * m2;
 }
 
 /* Within this cosine of parallel (about 84 degrees between a search line and

@@ -33,6 +33,7 @@ EdgePlan edge_plan(const EdgeParams& p) {
   plan.taps1 = gaussian_taps(p.sigma0 * p.sigma_ratio);
   plan.high_sq = squared_threshold(p.high_threshold);
   plan.low_sq = squared_threshold(std::min(p.low_threshold, p.high_threshold));
+  plan.line_boost = p.line_boost != 0 ? 1 : 0;
   return plan;
 }
 

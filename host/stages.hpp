@@ -28,6 +28,10 @@ struct EdgeParams {
   double sigma_ratio = 1.2599;  // the coarser Gaussian's sigma over sigma0
   double high_threshold = 8.0;  // gradient magnitude of a strong edge [grey levels / px]
   double low_threshold = 4.0;   // of a weak edge, kept when 8-connected to a strong one
+  // A thin structure's flanks count THINOBS_LINE_BOOST_SQ's root (3) times as
+  // strong (host/stage_formulas.h): its gradient is weaker than a step's of
+  // the same contrast by its width over the blur.
+  int line_boost = 1;  // 1: on, 0: off
 };
 
 // The integer form of EdgeParams that every backend computes with; made once
@@ -37,6 +41,7 @@ struct EdgePlan {
   static constexpr int kTapBits = 8;   // kernel taps sum to 256
   std::vector<int> taps0, taps1;       // odd-length symmetric Gaussian kernels
   std::int32_t high_sq = 0, low_sq = 0;  // squared thresholds in gradient units
+  int line_boost = 1;                    // 1: thin structures' flanks boosted (EdgeParams::line_boost)
   // Gradient units: central difference of the 1/16-level blur, i.e. 32 per grey level per px.
   static constexpr double kGradientScale = 2 << kBlurBits;
 };
@@ -114,7 +119,19 @@ struct DistanceField {
 struct SearchParams {
   double max_angle_deg = 45;   // gradient directions within this angle
   double max_magnitude_ratio = 2;  // |g_candidate| / |g_query| within [1/r, r]
+  // A request along a row (direction exactly (1, 0) or (-1, 0)) also takes
+  // the candidates of the rows up to this many above and below it, each
+  // placed where its edge crosses the request's own line; rows in the order
+  // 0, -1, +1, -2, +2, ... A pixel of vertical calibration error, or a
+  // shallow edge whose crossing pixel is on the next row in the other view,
+  // then loses no match. Requests along other lines ignore it.
+  int row_band = 0;
+  // Each request also lists where its first max_listed candidates lie
+  // (position_on_segment), in the order found: request i's at
+  // listed[i * max_listed + k] for k < min(count, max_listed), the rest unspecified.
+  int max_listed = 0;
 };
+
 
 // A segment of the other view to look for the query edge on:
 // points p(t) = origin + t * direction, t in [t_min, t_max], sampled at unit
@@ -125,6 +142,11 @@ struct SearchRequest {
   float t_min = 0, t_max = 0;
   float gx = 0, gy = 0;        // the query edge's gradient, as it should look in the other view
 };
+
+// Is the request along a row, exactly (what row_band applies to)?
+inline bool along_a_row(const SearchRequest& r) { return r.dir_y == 0.0f && (r.dir_x == 1.0f || r.dir_x == -1.0f); }
+// The row offset of band row j (j = 0, 1, 2, ...): 0, -1, +1, -2, +2, ...
+inline int band_row_offset(int j) { return j % 2 ? -(j + 1) / 2 : j / 2; }
 
 // The request cut to the steps whose pixel can fall inside a width x height
 // image (a pixel's margin each side, against the floats' rounding), so that

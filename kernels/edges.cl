@@ -140,7 +140,8 @@ static inline int dog_at(__global const ushort* b0, __global const ushort* b1, i
 // one on a tie. level: 0 nothing, 1 weak, 2 strong; the strong ones start the
 // hysteresis mask.
 static inline void classify_pixel(__global const ushort* b0, __global const ushort* b1, int W, int H, int high_sq,
-                                  int low_sq, int x, int y, __global uchar* level, __global uchar* mask) {
+                                  int low_sq, int x, int y, __global uchar* level, __global uchar* mask,
+                                  __global uchar* crossings) {
   const int i = y * W + x;
   const int d = dog_at(b0, b1, i), ad = abs(d);
   const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
@@ -161,6 +162,7 @@ static inline void classify_pixel(__global const ushort* b0, __global const usho
   }
   level[i] = l;
   mask[i] = l == 2 ? 255 : 0;
+  crossings[i] = crossing ? 1 : 0;
 }
 
 #if PIXELS_PER_ITEM > 1
@@ -179,7 +181,8 @@ static inline intV takes_crossing(intV d, intV e, int first) {
 // Its first work-item also clears the first hysteresis round's flag
 // (status->grew), which runs after it: one command fewer a view.
 __kernel void classify(__global const ushort* b0, __global const ushort* b1, int W, int H, int high_sq, int low_sq,
-                       __global uchar* level, __global uchar* mask, __global EdgeStatus* status) {
+                       __global uchar* level, __global uchar* mask, __global uchar* crossings,
+                       __global EdgeStatus* status) {
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
   if (x0 == 0 && y == 0) status->grew = 0;
   if (x0 >= W || y >= H) return;
@@ -200,10 +203,58 @@ __kernel void classify(__global const ushort* b0, __global const ushort* b1, int
     const intV l = crossing & select(select((intV)(0), (intV)(1), m2 >= low_sq), (intV)(2), m2 >= high_sq);
     STORE_V(ucharV, convert_ucharV(l), level, i);
     STORE_V(ucharV, convert_ucharV(select((intV)(0), (intV)(255), l == 2)), mask, i);
+    STORE_V(ucharV, convert_ucharV(crossing & (intV)(1)), crossings, i);
     return;
   }
 #endif
-  for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x) classify_pixel(b0, b1, W, H, high_sq, low_sq, x, y, level, mask);
+  for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x)
+    classify_pixel(b0, b1, W, H, high_sq, low_sq, x, y, level, mask, crossings);
+}
+
+// The finer blur's gradient at (x, y), the borders replicated.
+static inline void blur_gradient(__global const ushort* b0, int W, int H, int x, int y, int* gx, int* gy) {
+  *gx = (int)b0[y * W + clamp_index(x + 1, W)] - (int)b0[y * W + clamp_index(x - 1, W)];
+  *gy = (int)b0[clamp_index(y + 1, H) * W + x] - (int)b0[clamp_index(y - 1, H) * W + x];
+}
+
+// Thin structures' flanks (host/stage_formulas.h, ref/edges.cpp): after
+// classify, a crossing whose boosted strength would raise its level, and
+// whose first crossing along its gradient line either way is its other
+// flank, takes the boosted level. Each work-item writes its own pixels only.
+__kernel void boost_lines(__global const ushort* b0, __global const uchar* crossings, int W, int H, int high_sq,
+                          int low_sq, __global uchar* level, __global uchar* mask) {
+  const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
+  if (y >= H) return;
+  for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x) {
+    const int i = y * W + x;
+    if (!crossings[i] || level[i] == 2) continue;
+    int gx, gy;
+    blur_gradient(b0, W, H, x, y, &gx, &gy);
+    const long m2 = (long)gx * gx + (long)gy * gy;
+    if (!(m2 * THINOBS_LINE_BOOST_SQ >= low_sq)) continue;
+    int flank = 0;
+    float nx, ny;
+    line_direction(gx, gy, &nx, &ny);
+    for (int side = 1; side >= -1 && !flank; side -= 2) {
+      int last_x = x, last_y = y;
+      for (int d = 1; d <= THINOBS_LINE_REACH; ++d) {
+        const int qx = x + line_offset(side * d, nx), qy = y + line_offset(side * d, ny);
+        if (qx < 0 || qy < 0 || qx >= W || qy >= H) break;
+        if (qx == last_x && qy == last_y) continue;
+        last_x = qx;
+        last_y = qy;
+        if (!crossings[qy * W + qx]) continue;
+        int qgx, qgy;
+        blur_gradient(b0, W, H, qx, qy, &qgx, &qgy);
+        flank = line_partners(gx, gy, qgx, qgy);
+        break;
+      }
+    }
+    if (!flank) continue;
+    const int strong = m2 * THINOBS_LINE_BOOST_SQ >= high_sq;
+    level[i] = strong ? 2 : 1;
+    if (strong) mask[i] = 255;
+  }
 }
 
 // Hysteresis, one pass, as the device prefers it (HYSTERESIS_SERIAL, chosen

@@ -19,8 +19,8 @@ class RefBackend final : public Backend {
     ref::distance(with_host_pixels(edges, pixels_), params, out);
   }
   void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
-              std::vector<SearchResult>& out) override {
-    ref::search(with_host_pixels(target, pixels_), requests, params, out);
+              std::vector<SearchResult>& out, std::vector<float>* listed) override {
+    ref::search(with_host_pixels(target, pixels_), requests, params, out, listed);
   }
 
  private:

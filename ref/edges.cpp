@@ -39,28 +39,53 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) {
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) dog(y, x) = int(b1(y, x)) - int(b0(y, x));
 
-  // 0 = nothing, 1 = weak candidate, 2 = strong.
-  cv::Mat1b level(H, W, uchar(0));
+  // Zero crossings: between two 4-neighbours of opposite DoG sign (zero
+  // counts as positive); of the pair, the pixel nearer to zero takes it, the
+  // left or upper one on a tie.
+  cv::Mat1b crossing(H, W, uchar(0));
   cv::Mat1i gx(H, W), gy(H, W);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
-      // A zero crossing lies between two 4-neighbours of opposite DoG sign (zero
-      // counts as positive); of the pair, the pixel nearer to zero takes it, the
-      // left or upper one on a tie.
       const int d = dog(y, x);
-      bool crossing = false;
       const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
-      for (int k = 0; k < 4 && !crossing; ++k) {
+      for (int k = 0; k < 4 && !crossing(y, x); ++k) {
         if (nx[k] < 0 || ny[k] < 0 || nx[k] >= W || ny[k] >= H) continue;
         const int e = dog(ny[k], nx[k]);
         if ((d >= 0) == (e >= 0)) continue;
         const bool first = k == 1 || k == 3;  // this pixel is the left / upper one of the pair
-        crossing = std::abs(d) < std::abs(e) || (std::abs(d) == std::abs(e) && first);
+        crossing(y, x) = std::abs(d) < std::abs(e) || (std::abs(d) == std::abs(e) && first);
       }
       gx(y, x) = int(b0(y, clamp(x + 1, 0, W - 1))) - int(b0(y, clamp(x - 1, 0, W - 1)));
       gy(y, x) = int(b0(clamp(y + 1, 0, H - 1), x)) - int(b0(clamp(y - 1, 0, H - 1), x));
-      if (!crossing) continue;
-      const std::int32_t m2 = gx(y, x) * gx(y, x) + gy(y, x) * gy(y, x);
+    }
+  // A thin structure's flank: the first crossing along its gradient line,
+  // either way, is its other flank (host/stage_formulas.h).
+  const auto flank = [&](int x, int y) {
+    float nx = 0, ny = 0;
+    formulas::line_direction(gx(y, x), gy(y, x), &nx, &ny);
+    for (const int side : {1, -1}) {
+      int last_x = x, last_y = y;
+      for (int d = 1; d <= THINOBS_LINE_REACH; ++d) {
+        const int qx = x + formulas::line_offset(side * d, nx), qy = y + formulas::line_offset(side * d, ny);
+        if (qx < 0 || qy < 0 || qx >= W || qy >= H) break;
+        if (qx == last_x && qy == last_y) continue;
+        last_x = qx, last_y = qy;
+        if (!crossing(qy, qx)) continue;
+        if (formulas::line_partners(gx(y, x), gy(y, x), gx(qy, qx), gy(qy, qx))) return true;
+        break;  // the first crossing met decides this side
+      }
+    }
+    return false;
+  };
+  // 0 = nothing, 1 = weak candidate, 2 = strong.
+  cv::Mat1b level(H, W, uchar(0));
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      if (!crossing(y, x)) continue;
+      std::int64_t m2 = std::int64_t{gx(y, x)} * gx(y, x) + std::int64_t{gy(y, x)} * gy(y, x);
+      // Only where the boost could raise the level is the walk taken.
+      if (plan.line_boost && m2 < plan.high_sq && m2 * THINOBS_LINE_BOOST_SQ >= plan.low_sq && flank(x, y))
+        m2 *= THINOBS_LINE_BOOST_SQ;
       level(y, x) = m2 >= plan.high_sq ? 2 : (m2 >= plan.low_sq ? 1 : 0);
     }
 

@@ -57,6 +57,6 @@ class CandidateSummary {
 };
 
 void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
-            std::vector<SearchResult>& out);
+            std::vector<SearchResult>& out, std::vector<float>* listed = nullptr);
 
 }  // namespace thinobs::ref

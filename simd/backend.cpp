@@ -21,8 +21,8 @@ class SimdBackend final : public Backend {
     simd::distance(with_host_pixels(edges, pixels_), params, out, distance_);
   }
   void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
-              std::vector<SearchResult>& out) override {
-    simd::search(with_host_pixels(target, pixels_), requests, params, out, search_);
+              std::vector<SearchResult>& out, std::vector<float>* listed) override {
+    simd::search(with_host_pixels(target, pixels_), requests, params, out, search_, listed);
   }
 
  private:

@@ -75,7 +75,40 @@ V level_of(V d, V left, V right, V up, V down, V gx, V gy, V high, V low, Abs ab
   };
   const auto crossing = crosses(left, false) || crosses(right, true) || crosses(up, false) || crosses(down, true);
   const V m2 = gx * gx + gy * gy;
-  return select(crossing, select(m2 >= high, V(2), select(m2 >= low, V(1), zero)), zero);
+  // 4 marks a crossing, whatever its level (0, 1 or 2) below; 8 one that a
+  // thin structure's boost could raise (host/stage_formulas.h).
+  const V level = select(m2 >= high, V(2), select(m2 >= low, V(1), zero));
+  const V raisable = select(!(m2 >= high) && m2 * V(THINOBS_LINE_BOOST_SQ) >= low, V(8), zero);
+  return select(crossing, V(4) + level + raisable, zero);
+}
+
+// ref::edges' flank test (host/stage_formulas.h) at crossing (x, y): the
+// blur's rows are padded by one column each side, `crossing` is the image's.
+bool line_flank(int x, int y, int W, int H, const std::uint8_t* crossing, const std::int16_t* grad_x,
+                const std::int16_t* grad_y) {
+  const auto gradient = [&](int u, int v, int& gx, int& gy) {
+    const std::size_t i = static_cast<std::size_t>(v) * W + u;
+    gx = grad_x[i], gy = grad_y[i];
+  };
+  int gx = 0, gy = 0;
+  gradient(x, y, gx, gy);
+  float nx = 0, ny = 0;
+  formulas::line_direction(gx, gy, &nx, &ny);
+  for (const int side : {1, -1}) {
+    int last_x = x, last_y = y;
+    for (int d = 1; d <= THINOBS_LINE_REACH; ++d) {
+      const int qx = x + formulas::line_offset(side * d, nx), qy = y + formulas::line_offset(side * d, ny);
+      if (qx < 0 || qy < 0 || qx >= W || qy >= H) break;
+      if (qx == last_x && qy == last_y) continue;
+      last_x = qx, last_y = qy;
+      if (!crossing[static_cast<std::size_t>(qy) * W + qx]) continue;
+      int qgx = 0, qgy = 0;
+      gradient(qx, qy, qgx, qgy);
+      if (formulas::line_partners(gx, gy, qgx, qgy)) return true;
+      break;
+    }
+  }
+  return false;
 }
 
 }  // namespace
@@ -90,7 +123,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
     const std::size_t n = static_cast<std::size_t>(W) * H;
     ws.rows0.assign(n, 0), ws.rows1.assign(n, 0);
     ws.blur0.assign(static_cast<std::size_t>(S) * H, 0), ws.dog.assign(static_cast<std::size_t>(S) * H, 0);
-    ws.level.assign(n, 0);
+    ws.level.assign(n, 0), ws.crossing.assign(n, 0), ws.grad_x.assign(n, 0), ws.grad_y.assign(n, 0);
     ws.padded.assign(threads, {});
     ws.stack.assign(threads, {});
     ws.tap_rows.assign(threads, {});
@@ -148,6 +181,9 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
     const std::int32_t *dc = padded_row(ws.dog, y), *du = padded_row(ws.dog, y - 1), *dd = padded_row(ws.dog, y + 1);
     const std::int32_t *bc = padded_row(ws.blur0, y), *bu = padded_row(ws.blur0, y - 1), *bd = padded_row(ws.blur0, y + 1);
     std::uint8_t* level = ws.level.data() + static_cast<std::size_t>(y) * W;
+    std::uint8_t* crossing = ws.crossing.data() + static_cast<std::size_t>(y) * W;
+    std::int16_t* grad_x = ws.grad_x.data() + static_cast<std::size_t>(y) * W;
+    std::int16_t* grad_y = ws.grad_y.data() + static_cast<std::size_t>(y) * W;
     const Lanes high(plan.high_sq), low(plan.low_sq);
     const auto lanes_abs = [](Lanes v) { return xsimd::abs(v); };
     const auto lanes_select = [](auto m, Lanes a, Lanes b) { return xsimd::select(m, a, b); };
@@ -158,13 +194,39 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
       const Lanes v = level_of(L(dc + x), L(dc + x - 1), L(dc + x + 1), L(du + x), L(dd + x), L(bc + x + 1) - L(bc + x - 1),
                                L(bd + x) - L(bu + x), high, low, lanes_abs, lanes_select);
       v.store_aligned(lv);
-      for (int k = 0; k < kLanes; ++k) level[x + k] = static_cast<std::uint8_t>(lv[k]);
+      for (int k = 0; k < kLanes; ++k) level[x + k] = static_cast<std::uint8_t>(lv[k] & 3), crossing[x + k] = static_cast<std::uint8_t>(lv[k] >> 2);
+      if (plan.line_boost) {  // the gradient kept for the flank test (its magnitude fits 16 bits)
+        alignas(64) std::int32_t g[kLanes];
+        (L(bc + x + 1) - L(bc + x - 1)).store_aligned(g);
+        for (int k = 0; k < kLanes; ++k) grad_x[x + k] = static_cast<std::int16_t>(g[k]);
+        (L(bd + x) - L(bu + x)).store_aligned(g);
+        for (int k = 0; k < kLanes; ++k) grad_y[x + k] = static_cast<std::int16_t>(g[k]);
+      }
+
     }
     for (; x < W; ++x) {
       const auto scalar_abs = [](std::int32_t v) { return v < 0 ? -v : v; };
       const auto scalar_select = [](bool m, std::int32_t a, std::int32_t b) { return m ? a : b; };
-      level[x] = static_cast<std::uint8_t>(level_of<std::int32_t>(dc[x], dc[x - 1], dc[x + 1], du[x], dd[x], bc[x + 1] - bc[x - 1],
-                                                                  bd[x] - bu[x], plan.high_sq, plan.low_sq, scalar_abs, scalar_select));
+      const std::int32_t v = level_of<std::int32_t>(dc[x], dc[x - 1], dc[x + 1], du[x], dd[x], bc[x + 1] - bc[x - 1],
+                                                    bd[x] - bu[x], plan.high_sq, plan.low_sq, scalar_abs, scalar_select);
+      level[x] = static_cast<std::uint8_t>(v & 3), crossing[x] = static_cast<std::uint8_t>(v >> 2);
+      grad_x[x] = static_cast<std::int16_t>(bc[x + 1] - bc[x - 1]), grad_y[x] = static_cast<std::int16_t>(bd[x] - bu[x]);
+    }
+  }
+  // Thin structures' flanks, where a boost could raise the level: every
+  // row's crossings are known by now.
+  if (plan.line_boost) {
+#pragma omp parallel for schedule(dynamic, 16)
+    for (int y = 0; y < H; ++y) {
+      std::uint8_t* level = ws.level.data() + static_cast<std::size_t>(y) * W;
+      const std::uint8_t* crossing = ws.crossing.data() + static_cast<std::size_t>(y) * W;
+      const std::size_t row = static_cast<std::size_t>(y) * W;
+      for_each_byte_equal(crossing, W, 3, [&](int x) {  // a crossing the boost could raise
+        if (!line_flank(x, y, W, H, ws.crossing.data(), ws.grad_x.data(), ws.grad_y.data())) return;
+        const std::int64_t gx = ws.grad_x[row + x], gy = ws.grad_y[row + x];
+        const std::int64_t boosted = (gx * gx + gy * gy) * THINOBS_LINE_BOOST_SQ;
+        level[x] = boosted >= plan.high_sq ? 2 : 1;
+      });
     }
   }
 

@@ -259,10 +259,22 @@ void summarise(const SearchCandidates& c, std::size_t first, std::size_t last, s
   }
 }
 
+// The first K candidates of each request that passed, in the order found.
+void list_positions(const SearchCandidates& c, std::size_t first, std::size_t K, float* listed) {
+  alignas(64) std::int32_t taken[kBlock] = {};
+  for (std::size_t j = 0; j < c.count; ++j) {
+    if (c.passes[j] == 0.0f) continue;
+    const std::size_t q = static_cast<std::size_t>(c.request[j]);
+    std::int32_t& k = taken[q - first];
+    if (static_cast<std::size_t>(k) < K) listed[q * K + static_cast<std::size_t>(k)] = c.position[j];
+    ++k;
+  }
+}
+
 }  // namespace
 
 void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
-            std::vector<SearchResult>& out, SearchWorkspace& ws) {
+            std::vector<SearchResult>& out, SearchWorkspace& ws, std::vector<float>* listed) {
   const int W = target.mask.cols, H = target.mask.rows;
   out.resize(requests.size());
   const bool by_rank = mark_edges(target, ws);
@@ -271,6 +283,9 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
   const Targets targets{ws, target.index.ptr<int>(0), target.edges.data(), by_rank, FloatLanes::load_aligned(steps)};
   const ref::CandidateCheck check(params);
   const std::size_t blocks = (requests.size() + kBlock - 1) / kBlock;
+  const std::size_t K = static_cast<std::size_t>(std::max(0, params.max_listed));
+  if (K) listed->resize(requests.size() * K);
+  const int band_rows = 1 + 2 * std::max(0, params.row_band);
   ws.candidates.resize(static_cast<std::size_t>(omp_get_max_threads()));
 
 #pragma omp parallel
@@ -284,15 +299,22 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
       std::size_t most = kLanes;
       for (std::size_t i = first; i < last; ++i)
         if (requests[i].t_max >= requests[i].t_min)
-          most += static_cast<std::size_t>(std::clamp(steps_of(requests[i]), 0, W + H));
+          most += static_cast<std::size_t>(std::clamp(steps_of(requests[i]), 0, W + H)) *
+                  static_cast<std::size_t>(along_a_row(requests[i]) ? band_rows : 1);
       c.reset(most);
       for (std::size_t i = first; i < last; ++i) {
         const SearchRequest& r = requests[i];
         if (!(r.t_max >= r.t_min)) continue;
-        if (!(by_rank && along_row(r, W, H, targets, i, c))) walk(r, W, H, targets, i, c);
+        const int rows = along_a_row(r) ? band_rows : 1;
+        for (int j = 0; j < rows; ++j) {
+          SearchRequest walked = r;  // the band's row j; the checks and positions take the request itself
+          walked.origin_y += static_cast<float>(band_row_offset(j));
+          if (!(by_rank && along_row(walked, W, H, targets, i, c))) walk(walked, W, H, targets, i, c);
+        }
       }
       if (c.count) check_candidates(target, requests, check, c);
       summarise(c, first, last, out);
+      if (K) list_positions(c, first, K, listed->data());
     }
   }
 }

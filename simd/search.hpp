@@ -36,6 +36,6 @@ struct SearchWorkspace {
 };
 
 void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
-            std::vector<SearchResult>& out, SearchWorkspace& ws);
+            std::vector<SearchResult>& out, SearchWorkspace& ws, std::vector<float>* listed = nullptr);
 
 }  // namespace thinobs::simd

@@ -120,17 +120,32 @@ inline std::vector<SearchRequest> random_requests(const EdgeMap& target, int n, 
 }
 
 // Two backends' searches of the same requests into the same map, result for
-// result; `first` gets the first backend's results.
+// result and listed position for listed position; `first` gets the first
+// backend's results.
 inline void expect_same_search(Backend& a, Backend& b, const EdgeMap& target, const std::vector<SearchRequest>& requests,
-                               const std::string& what, std::vector<SearchResult>& first) {
+                               const std::string& what, std::vector<SearchResult>& first, const SearchParams& params = {}) {
   std::vector<SearchResult> second;
-  a.search(target, requests, {}, first);
-  b.search(target, requests, {}, second);
+  std::vector<float> listed_a, listed_b;
+  a.search(target, requests, params, first, &listed_a);
+  b.search(target, requests, params, second, &listed_b);
   ASSERT_EQ(first.size(), second.size()) << what;
-  for (std::size_t i = 0; i < first.size(); ++i)
+  const std::size_t K = static_cast<std::size_t>(params.max_listed);
+  for (std::size_t i = 0; i < first.size(); ++i) {
     ASSERT_TRUE(first[i].count == second[i].count && first[i].mean_t == second[i].mean_t &&
                 first[i].variance == second[i].variance)
         << what << " request " << i << ": " << first[i].count << " / " << second[i].count << " candidates";
+    for (std::size_t k = 0; k < std::min<std::size_t>(K, static_cast<std::size_t>(first[i].count)); ++k)
+      ASSERT_EQ(listed_a[i * K + k], listed_b[i * K + k]) << what << " request " << i << " candidate " << k;
+  }
+}
+
+// The searches' settings the equivalence tests try: the defaults, and a row
+// band with fewer listed places than some searches find (and more).
+inline std::vector<SearchParams> search_settings() {
+  SearchParams banded, wide;
+  banded.row_band = 1, banded.max_listed = 6;
+  wide.row_band = 2, wide.max_listed = 40;
+  return {SearchParams{}, banded, wide};
 }
 
 // The whole detector on `backend` against ref, frame by frame: the same alarms,

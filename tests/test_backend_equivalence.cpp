@@ -89,12 +89,16 @@ TEST_P(Equivalence, SearchEqualsTheReference) {
     EdgeMap target;
     ref_->edges(img, edge_plan({}), target);
     if (target.edges.empty()) continue;
-    std::vector<SearchResult> a;
-    expect_same_search(*ref_, *tested_, target, random_requests(target, 3000, rng), size_of(img), a);
-    int with_candidates = 0;
-    for (const SearchResult& r : a) with_candidates += r.count > 0;
-    if (img.total() > 10000) {
-      EXPECT_GT(with_candidates, 300) << size_of(img);
+    const std::vector<SearchRequest> requests = random_requests(target, 3000, rng);
+    for (const SearchParams& params : search_settings()) {
+      std::vector<SearchResult> a;
+      expect_same_search(*ref_, *tested_, target, requests, size_of(img) + " band " + std::to_string(params.row_band), a,
+                         params);
+      int with_candidates = 0;
+      for (const SearchResult& r : a) with_candidates += r.count > 0;
+      if (img.total() > 10000) {
+        EXPECT_GT(with_candidates, 300) << size_of(img);
+      }
     }
   }
   // No request: nothing to do, nothing returned.
@@ -117,7 +121,9 @@ TEST_P(Equivalence, SearchOfAMapListedOutOfOrderEqualsTheReference) {
   for (std::size_t i = 0; i < target.edges.size(); ++i) target.index(target.edges[i].y, target.edges[i].x) = static_cast<int>(i);
   target.device_tag = 0;
   std::vector<SearchResult> a;
-  expect_same_search(*ref_, *tested_, target, random_requests(target, 3000, rng), "shuffled edge list", a);
+  const std::vector<SearchRequest> requests = random_requests(target, 3000, rng);
+  expect_same_search(*ref_, *tested_, target, requests, "shuffled edge list, banded", a, search_settings()[1]);
+  expect_same_search(*ref_, *tested_, target, requests, "shuffled edge list", a);
   int with_candidates = 0;
   for (const SearchResult& r : a) with_candidates += r.count > 0;
   EXPECT_GT(with_candidates, 300);

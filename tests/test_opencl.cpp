@@ -126,7 +126,10 @@ TEST(OpenCl, TheKernelsShapedForAGpuOrANarrowerCpuEqualTheReferenceToo) {
         EXPECT_EQ(cv::countNonZero(da.nearest != db.nearest), 0) << size_of(img) << shape_name;
         if (a.edges.empty()) continue;
         std::vector<SearchResult> results;
-        expect_same_search(*ref, *cl, a, random_requests(a, 500, rng), size_of(img) + shape_name, results);
+        const std::vector<SearchRequest> requests = random_requests(a, 500, rng);
+        for (const SearchParams& params : search_settings())
+          expect_same_search(*ref, *cl, a, requests, size_of(img) + shape_name + " band " + std::to_string(params.row_band),
+                             results, params);
       }
   }
 }

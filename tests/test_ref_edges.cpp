@@ -143,3 +143,36 @@ TEST(RefEdges, ThinDarkLineGivesEdgesOnBothSides) {
   }
   EXPECT_TRUE(left && right) << "both flanks of the wire are edges, gradients pointing away from it";
 }
+
+TEST(RefEdges, AWireFainterThanTheThresholdIsKeptByItsTwoFlanks) {
+  // A one-pixel wire 30 grey levels darker, and a step of about the same
+  // gradient (12 levels: the wire's flanks' gradient is about a third of a
+  // step's of its contrast).
+  cv::Mat1b img(40, 80, uchar(150));
+  img.col(20).setTo(120);
+  img.colRange(60, 80).setTo(162);
+  const auto columns = [](const EdgeMap& e) {
+    int wire = 0, step = 0;
+    for (const auto& q : e.edges) (q.x < 40 ? wire : step)++;
+    return std::pair<int, int>(wire, step);
+  };
+  EdgeParams p;
+  p.high_threshold = 4.5, p.low_threshold = 2.25;
+  EdgeMap on, off;
+  ref::edges(img, edge_plan(p), on);
+  const double wire_gradient = [&] {
+    double m = 0;
+    for (const auto& q : on.edges)
+      if (q.x < 40) m = std::max(m, double(q.magnitude));
+    return m;
+  }();
+  EXPECT_LT(wire_gradient, p.high_threshold) << "the wire's flanks are below the strong threshold";
+  EXPECT_GT(columns(on).first, 60) << "both flanks of the wire, all down it";
+  EXPECT_EQ(columns(on).second, 0) << "a step of about the same gradient is not boosted";
+  EdgeParams lower = p;
+  lower.high_threshold = 3.0, lower.low_threshold = 1.5;
+  EXPECT_GT(columns(run_edges(img, lower)).second, 30) << "the step is there at a lower threshold";
+  p.line_boost = 0;
+  ref::edges(img, edge_plan(p), off);
+  EXPECT_EQ(columns(off).first, 0) << "without the boost the wire is lost";
+}

@@ -36,7 +36,8 @@ SearchRequest along_row(float y, float x_from, float x_to, float gx) {
 
 std::vector<SearchResult> run(const EdgeMap& e, const std::vector<SearchRequest>& rs, SearchParams p = {}) {
   std::vector<SearchResult> out;
-  make_backend("ref")->search(e, rs, p, out);
+  std::vector<float> listed;
+  make_backend("ref")->search(e, rs, p, out, &listed);
   return out;
 }
 
@@ -155,4 +156,33 @@ TEST(RefSearch, ClippingToTheImageKeepsEverySegmentPixel) {
   }
   // Most of these segments lie off the image: clipping leaves a small part of their steps.
   EXPECT_LT(after, 0.2 * before);
+}
+
+TEST(RefSearch, ARowBandFindsTheEdgesOfTheRowsBesideAtTheirCrossingOfTheOwnRow) {
+  // An edge along x + y = 14 (gradient along (1, 1)): on row y its crossing is at x = 10 + (4 - y).
+  EdgeMap e;
+  e.mask = cv::Mat1b(9, 30, uchar(0));
+  e.index = cv::Mat1i(9, 30, -1);
+  for (int y : {3, 5}) {  // only the rows beside the request's own row 4 have its pixels
+    const int x = 10 + (4 - y);
+    e.mask(y, x) = 255, e.index(y, x) = static_cast<int>(e.edges.size());
+    e.edges.push_back(edge_pixel(x, y, 10.0f, 10.0f));
+  }
+  SearchRequest r = along_row(4, 0, 29, 10.0f);
+  r.gy = 10.0f;
+  SearchParams p;
+  EXPECT_EQ(run(e, {r}, p)[0].count, 0) << "nothing on row 4 itself";
+  p.row_band = 1, p.max_listed = 4;
+  std::vector<SearchResult> out;
+  std::vector<float> listed;
+  make_backend("ref")->search(e, {r}, p, out, &listed);
+  ASSERT_EQ(out[0].count, 2);
+  // Both are the same edge line, which crosses row 4 at x = 10; row 3 (above) is listed first.
+  EXPECT_FLOAT_EQ(listed[0], 10.0f);
+  EXPECT_FLOAT_EQ(listed[1], 10.0f);
+  EXPECT_NEAR(out[0].variance, 0.0f, 1e-9);
+  // A request along another line ignores the band.
+  SearchRequest slanted = r;
+  slanted.dir_x = 0.6f, slanted.dir_y = 0.8f, slanted.origin_x = 5, slanted.origin_y = 0, slanted.t_min = 0, slanted.t_max = 8;
+  EXPECT_EQ(run(e, {slanted}, p)[0].count, run(e, {slanted}, {})[0].count);
 }

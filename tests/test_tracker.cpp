@@ -271,13 +271,15 @@ TEST(Tracker, EdgesNearTheBorderDoNotPullTheStepShort) {
   // shortens while the others' is least at the true step (RESULTS.md,
   // motion). Started from wheels 3 % short, Levenberg-Marquardt refused the
   // longer steps: 0.990 of the true one with them counted, 0.997 without.
-  // Weak floor edges, as the edge threshold's controller keeps on that floor.
+  // Weak floor edges, as the edge threshold's controller keeps on that floor
+  // (without the thin-structure boost: at this fixed threshold it adds the
+  // floor's fine speckle, which the controller would answer with a higher one).
   const Sequence seq = Sequence::open(test::generated("white_wall", 12, 640, 480));
   const RectifiedGeometry& g = seq.geometry();
   std::vector<PoseSample> truth;
   for (const auto& s : seq.ground_truth()) truth.push_back({s.t, s.T_world_body});
   EdgeParams weak;
-  weak.high_threshold = 1.5, weak.low_threshold = 0.75;
+  weak.high_threshold = 1.5, weak.low_threshold = 0.75, weak.line_boost = 0;
   const double along = along_track_on_true_depths(seq, weak, TrackerParams{}, [&](Timestamp a, Timestamp b) {
     MotionPrior p;  // the true rotation, held as a gyro's; wheels 3 % short
     p.source = MotionPrior::Source::odometry;

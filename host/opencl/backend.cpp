@@ -70,6 +70,7 @@ class OpenClBackend final : public Backend {
         blur_rows_(p.program, "blur_rows"),
         blur_columns_(p.program, "blur_columns"),
         classify_(p.program, "classify"),
+        boost_lines_(p.program, "boost_lines"),
         hysteresis_(p.program, "hysteresis_pass"),
         count_rows_(p.program, "count_row_edges"),
         list_edges_(p.program, "list_edges"),
@@ -125,7 +126,9 @@ class OpenClBackend final : public Backend {
     write("write image", grey_.at_least(c, grey_kept_.total()), grey_kept_.total(), grey_kept_.data);
     blur(plan, W, H, strips);
     run_2d(classify_, W, H, b0_(), b1_(), W, H, plan.high_sq, plan.low_sq, level_.at_least(c, pixels),
-           map.mask.at_least(c, pixels), status_.at_least(c, sizeof(EdgeStatus)));
+           map.mask.at_least(c, pixels), crossings_.at_least(c, pixels), status_.at_least(c, sizeof(EdgeStatus)));
+    if (plan.line_boost)
+      run_2d(boost_lines_, W, H, b0_(), crossings_(), W, H, plan.high_sq, plan.low_sq, level_(), map.mask());
     hysteresis_round(W, H, map, 0);
     list_edges(W, H, map);
   }
@@ -197,8 +200,10 @@ class OpenClBackend final : public Backend {
   }
 
   void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
-              std::vector<SearchResult>& out) override {
+              std::vector<SearchResult>& out, std::vector<float>* listed) override {
     out.resize(requests.size());
+    const std::size_t K = static_cast<std::size_t>(std::max(0, params.max_listed));
+    if (K) listed->resize(requests.size() * K);
     if (requests.empty()) return;
     const int W = target.index.cols, H = target.index.rows;
     const std::size_t n = requests.size();
@@ -207,9 +212,12 @@ class OpenClBackend final : public Backend {
     DeviceMap& map = on_device(target);
     write("write requests", requests_.at_least(c, n * sizeof(SearchRequest)), n * sizeof(SearchRequest),
           requests.data());
+    // The listed positions' buffer is there (a float at least) even when none are listed.
+    cl::Buffer& listed_buffer = listed_.at_least(c, std::max<std::size_t>(1, n * K) * sizeof(float));
     run_walks(search_, static_cast<int>(n), map.index(), map.bits(), map.before(), map.edges(),
               map.raster_order ? 1 : 0, W, H, requests_(), static_cast<int>(n), check.ratio2(), check.cos_max2(),
-              results_.at_least(c, n * sizeof(SearchResult)));
+              std::max(0, params.row_band), static_cast<int>(K), listed_buffer, results_.at_least(c, n * sizeof(SearchResult)));
+    if (K) read("read listed positions", listed_(), n * K * sizeof(float), listed->data());
     read("read results", results_(), n * sizeof(SearchResult), out.data(), CL_TRUE);
     settle();
   }
@@ -413,11 +421,11 @@ class OpenClBackend final : public Backend {
   bool profile_;
   std::vector<std::pair<std::string, cl::Event>> pending_;
   std::vector<DeviceTime> times_;
-  Kernel blur_rows_, blur_columns_, classify_, hysteresis_, count_rows_, list_edges_, distance_columns_, distance_rows_,
-      search_;
+  Kernel blur_rows_, blur_columns_, classify_, boost_lines_, hysteresis_, count_rows_, list_edges_, distance_columns_,
+      distance_rows_, search_;
   std::optional<Kernel> blur_strips_;  // the CPU shape's one-pass blur (pixels_per_item > 1)
   Buffer grey_, rows_[2], b0_, b1_, level_, mask_scratch_, dirty_[2], status_, row_edges_, row_strong_, edge_scratch_,
-      col_sq_, col_row_, col_edge_, squared_, nearest_, requests_, results_;
+      col_sq_, col_row_, col_edge_, squared_, nearest_, requests_, results_, listed_, crossings_;
   // Enough for the detector's maps: the last frames' left views as far back
   // as the temporal search looks (11 in mono, 10 frames back), the right view.
   std::array<DeviceMap, 12> resident_;
