@@ -52,6 +52,7 @@ add_library(thinobs STATIC
   host/inverse_depth.cpp
   host/tracker.cpp
   host/labelling.cpp
+  host/stereo_match.cpp
   host/detector.cpp
   host/config.cpp
   ref/edges.cpp

@@ -50,18 +50,11 @@ Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geomet
   if (sonar_ring) sonar_.emplace(*sonar_ring, config_.volume, geometry_.T_B_C.inverse());
 }
 
-void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state) {
+void Detector::stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right_image, const EdgeMap& right_map,
+                             std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state) {
+  const EdgeMap& right = right_map;
   const double bf = geometry_.disparity_scale();
-  const double max_disparity = config_.max_disparity_at_640 * geometry_.width / 640.0;
-  // A propagated edge follows its depth as near as the detector looks
-  // (1 / max_rho: 0.25 m, where S begins): the row's first 64 px at 640 wide
-  // end at 0.94 m on the standard set's rig, and an obstacle approaching
-  // past that lost its stereo matches (its interval clipped, then empty),
-  // left to the temporal search's small forward parallax. New edges keep
-  // the shorter row: searched further, the floor's soft texture at the
-  // bottom of the image finds matches at many disparities, and some land
-  // inside S (RESULTS.md: false alarms 0.3 -> 7.7 % at 128 px).
-  const double nearest_disparity = std::max(max_disparity, bf * config_.max_rho);
+  const double max_disparity = this->max_disparity();
   requests_.resize(edges.size());
   const int n = static_cast<int>(edges.size());
 #pragma omp parallel for schedule(static) if (glue_threads_)  // each edge its own: results independent of the cores
@@ -77,31 +70,59 @@ void Detector::stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& ed
     if (state[i].rho > 0) {  // a propagated edge: its 2-sigma interval only (paper Section 3.2)
       const double u = state[i].rho * bf, su = std::sqrt(state[i].variance) * bf;
       lo = std::max(0.0, u - std::max(2 * su, 1.0));
-      hi = std::min(nearest_disparity, u + std::max(2 * su, 1.0));
+      hi = std::min(max_disparity, u + std::max(2 * su, 1.0));
     }
     q.t_min = static_cast<float>(std::ceil(lo));
     q.t_max = static_cast<float>(hi);
   }
-  backend_->search(right, requests_, config_.search, results_);
+  // Every candidate of the row (and the rows beside it) listed, for the
+  // choice by the two views' grey levels.
+  SearchParams params = config_.search;
+  params.row_band = config_.stereo_row_band;
+  params.max_listed = config_.stereo_max_listed;
+  backend_->search(right, requests_, params, results_, &listed_);
   const double quantisation = config_.stereo_sigma_px * config_.stereo_sigma_px;
-#pragma omp parallel for schedule(static) if (glue_threads_)
+  const std::size_t K = static_cast<std::size_t>(params.max_listed);
+#pragma omp parallel for schedule(dynamic, 256) if (glue_threads_)  // the choices cost unevenly; each edge its own
   for (int i = 0; i < n; ++i) {
-    const SearchResult& s = results_[i];
+    SearchResult s = results_[i];
     if (s.count == 0) continue;
+    // Candidates at one place (one, or the same edge on the band's rows) need
+    // no choice. Of more candidates than listed, the unlisted were not
+    // compared: ambiguous, no measurement.
+    if (s.count > 1) {
+      if (static_cast<std::size_t>(s.count) > K) continue;
+      StereoChoice c = stereo_places(&listed_[i * K], s.count, config_.stereo_match);
+      // At several places, a new edge's candidates (its whole row) are
+      // compared by the views' grey levels, and so are a propagated edge's
+      // (within its 2-sigma interval) unless compare_propagated is off.
+      if (c.places > 1 && (config_.stereo_match.compare_propagated || !(state[i].rho > 0)))
+        c = choose_stereo_match(left_image, right_image, edges[i].x, edges[i].y, &listed_[i * K], s.count,
+                                config_.stereo_match);
+      if (c.count == 0 || c.places > 1) continue;  // nothing like the edge, or alike at several places: no measurement
+      s.mean_t = static_cast<float>(c.mean), s.variance = static_cast<float>(c.variance);
+    }
     // Ambiguous matches (several candidates) give a large variance: little weight.
     const double rho = s.mean_t / bf;
-    const double var = (s.variance + quantisation) * aperture_factor(edges[i].gx, edges[i].gy, 1.0, 0.0, config_.min_aperture_cos) / (bf * bf);
+    const double var = (s.variance + quantisation) * aperture_factor(edges[i].gx, edges[i].gy, 1.0, 0.0, config_.stereo_min_aperture_cos) / (bf * bf);
     if (!(rho > 0)) continue;
     state[i] = state[i].rho > 0 ? fuse(state[i], rho, var) : InverseDepth{rho, var};
   }
 }
 
-void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& T_new_earlier,
-                               const Eigen::Matrix3d& translation_covariance, std::vector<DetectedEdge>& edges,
-                               std::vector<InverseDepth>& state) {
+double Detector::max_disparity() const {
+  const double nearest = config_.stereo_min_depth_m > 0 ? config_.stereo_min_depth_m : config_.volume.z_min;
+  return std::min(geometry_.disparity_scale() / nearest, static_cast<double>(geometry_.width));
+}
+
+Detector::Baseline Detector::baseline_to(PastFrame& earlier, const Eigen::Isometry3d& T_new_earlier,
+                                         const Eigen::Matrix3d& translation_covariance,
+                                         const Eigen::Matrix3d& rotation_covariance) const {
   // A new edge at inverse depth rho lies in the earlier frame at pi(a + rho b),
   // a = R' m, b = v' with (R', v') = earlier <- new: a segment of the epipolar line.
-  const Eigen::Isometry3d T = T_new_earlier.inverse();
+  Baseline out;
+  out.earlier = &earlier;
+  out.T = T_new_earlier.inverse();
   // The search takes the motion as exact; the length of its translation is
   // not. A temporal depth scales with it, and the tracker takes its steps
   // from those depths: left out, a step tracked short makes the depths near
@@ -111,54 +132,88 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
   // translation's whole covariance, counted as independent from edge to
   // edge, blurred the near obstacles' depths (hit rate 0.965 -> 0.937).
   // b = v' = -R^T t, in the earlier frame's axes.
-  Eigen::Matrix3d length_covariance = Eigen::Matrix3d::Zero();
-  if (T.translation().norm() > 1e-4) {
-    const Eigen::Vector3d along = T.translation().normalized();
-    const Eigen::Matrix3d b_covariance = T.linear() * translation_covariance * T.linear().transpose();
-    length_covariance = along.dot(b_covariance * along) * along * along.transpose();
+  out.length_covariance.setZero();
+  if (out.T.translation().norm() > 1e-4) {
+    const Eigen::Vector3d along = out.T.translation().normalized();
+    const Eigen::Matrix3d b_covariance = out.T.linear() * translation_covariance * out.T.linear().transpose();
+    out.length_covariance = along.dot(b_covariance * along) * along * along.transpose();
   }
+  // The rotation's error moves every point alike, however near: over a long
+  // baseline it adds up, as much as a horizontal cable's flow across itself.
+  out.rotation_covariance = out.T.linear() * rotation_covariance * out.T.linear().transpose();
+  return out;
+}
+
+void Detector::temporal_update(std::vector<Baseline>& baselines, std::vector<DetectedEdge>& edges,
+                               std::vector<InverseDepth>& state) {
   const RectifiedGeometry& g = geometry_;
   const auto project = [&](const Eigen::Vector3d& X) { return Eigen::Vector2d(g.fx * X.x() / X.z() + g.cx, g.fy * X.y() / X.z() + g.cy); };
   std::vector<Segment>& segments = segments_;
   segments.resize(edges.size());
   // One request per edge, in edge order (an empty one, t_max < t_min, where
-  // there is nothing to search): each edge is its own, so the loops below
-  // run over the cores with results that do not depend on their number.
+  // there is nothing to search), each with the baseline it searches: each
+  // edge is its own, so the loops below run over the cores with results that
+  // do not depend on their number.
   requests_.resize(edges.size());
   const int n = static_cast<int>(edges.size());
+  const int last = static_cast<int>(baselines.size()) - 1;
 #pragma omp parallel for schedule(static) if (glue_threads_)
   for (int i = 0; i < n; ++i) {
     SearchRequest& q = requests_[i];
     q = SearchRequest{};
     q.t_max = -1;
+    segments[i].baseline = -1;
     const Eigen::Vector3d m((edges[i].sx - g.cx) / g.fx, (edges[i].sy - g.cy) / g.fy, 1.0);
-    Segment s{T.linear() * m, T.translation(), config_.min_rho, config_.max_rho, {}, {}};
-    if (state[i].rho > 0) {
-      const double sd = std::sqrt(state[i].variance);
-      s.rho_lo = std::max(config_.min_rho * 0.5, state[i].rho - 2 * sd);
-      s.rho_hi = std::min(kMaxInverseDepth, state[i].rho + 2 * sd);
+    const Eigen::Vector2d normal = Eigen::Vector2d(edges[i].gx, edges[i].gy).normalized();
+    // The shortest baseline whose flow across the edge measures its depth
+    // (temporal_min_flow px per 1/m), else the longest: forward motion moves
+    // an edge near the focus of expansion, or one along its epipolar line (a
+    // horizontal cable near the camera's height), little across itself.
+    for (int b = 0; b <= last; ++b) {
+      Segment s{baselines[b].T.linear() * m, baselines[b].T.translation(), config_.min_rho, config_.max_rho, {}, {}, b};
+      if (state[i].rho > 0) {
+        const double sd = std::sqrt(state[i].variance);
+        s.rho_lo = std::max(config_.min_rho * 0.5, state[i].rho - 2 * sd);
+        s.rho_hi = std::min(kMaxInverseDepth, state[i].rho + 2 * sd);
+      }
+      const Eigen::Vector3d X0 = s.a + s.rho_lo * s.b, X1 = s.a + s.rho_hi * s.b;
+      if (X0.z() <= 1e-3 || X1.z() <= 1e-3) continue;
+      const Eigen::Vector2d p0 = project(X0), p1 = project(X1);
+      const double length = (p1 - p0).norm();
+      if (length < config_.min_parallax_px) continue;  // no parallax: nothing to learn
+      s.p0 = p0;
+      s.dir = (p1 - p0) / length;
+      const double flow = length * std::abs(s.dir.dot(normal)) / (s.rho_hi - s.rho_lo);
+      if (flow < config_.temporal_min_flow && b < last) continue;
+      q.origin_x = static_cast<float>(p0.x()), q.origin_y = static_cast<float>(p0.y());
+      q.dir_x = static_cast<float>(s.dir.x()), q.dir_y = static_cast<float>(s.dir.y());
+      q.t_min = 0, q.t_max = static_cast<float>(length);
+      clip_to_image(q, g.width, g.height);  // a near depth's end of the line often lies far off the image
+      q.gx = edges[i].gx, q.gy = edges[i].gy;
+      segments[i] = s;
+      break;
     }
-    const Eigen::Vector3d X0 = s.a + s.rho_lo * s.b, X1 = s.a + s.rho_hi * s.b;
-    if (X0.z() <= 1e-3 || X1.z() <= 1e-3) continue;
-    const Eigen::Vector2d p0 = project(X0), p1 = project(X1);
-    const double length = (p1 - p0).norm();
-    if (length < config_.min_parallax_px) continue;  // no parallax: nothing to learn
-    s.p0 = p0;
-    s.dir = (p1 - p0) / length;
-    q.origin_x = static_cast<float>(p0.x()), q.origin_y = static_cast<float>(p0.y());
-    q.dir_x = static_cast<float>(s.dir.x()), q.dir_y = static_cast<float>(s.dir.y());
-    q.t_min = 0, q.t_max = static_cast<float>(length);
-    clip_to_image(q, g.width, g.height);  // a near depth's end of the line often lies far off the image
-    q.gx = edges[i].gx, q.gy = edges[i].gy;
-    segments[i] = s;
   }
-  backend_->search(earlier, requests_, config_.search, results_);
+  // A search a baseline, of its edges' requests only.
+  for (int b = 0; b <= last; ++b) {
+    std::vector<int>& which = baseline_edges_;
+    which.clear();
+    for (int i = 0; i < n; ++i)
+      if (segments[i].baseline == b) which.push_back(i);
+    if (which.empty()) continue;
+    baseline_requests_.resize(which.size());
+    for (std::size_t k = 0; k < which.size(); ++k) baseline_requests_[k] = requests_[which[k]];
+    backend_->search(earlier_map(*baselines[b].earlier), baseline_requests_, config_.search, baseline_results_);
+    results_.resize(edges.size());
+    for (std::size_t k = 0; k < which.size(); ++k) results_[which[k]] = baseline_results_[k];
+  }
   const double quantisation = config_.temporal_sigma_px * config_.temporal_sigma_px;
 #pragma omp parallel for schedule(static) if (glue_threads_)
   for (int i = 0; i < n; ++i) {
+    const Segment& s = segments[i];
+    if (s.baseline < 0) continue;
     const SearchResult& r = results_[i];
     if (r.count == 0) continue;
-    const Segment& s = segments[i];
     // Position along the segment -> inverse depth. With X = a + rho b,
     // t(rho) = (P + rho Q) / (a_z + rho b_z): a ratio of linear terms, solved in closed form.
     const double ox = g.cx - s.p0.x(), oy = g.cy - s.p0.y();
@@ -172,7 +227,9 @@ void Detector::temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& 
     if (!(std::abs(dt_drho) > 1e-9)) continue;
     // The length's share moves the edge across itself: the aperture factor makes that a shift along the line.
     const Eigen::Vector2d normal = Eigen::Vector2d(edges[i].gx, edges[i].gy).normalized();
-    const double length_px2 = landing_variance_px2(s.a + rho * s.b, rho, normal, length_covariance, g);
+    const Baseline& base = baselines[s.baseline];
+    const double length_px2 = landing_variance_px2(s.a + rho * s.b, rho, normal, base.length_covariance, g) +
+                              rotation_landing_variance_px2(s.a + rho * s.b, normal, base.rotation_covariance, g);
     const double var = (r.variance + quantisation + length_px2) *
                        aperture_factor(edges[i].gx, edges[i].gy, s.dir.x(), s.dir.y(), config_.min_aperture_cos) /
                        (dt_drho * dt_drho);
@@ -194,8 +251,8 @@ const EdgeMap& Detector::earlier_map(PastFrame& past) {
     map.mask.setTo(0), map.index.setTo(-1);
     map.edges.clear();
   }
-  // The list moves into the map (the past frame is not searched again once
-  // a later one is); its pixels set again (unless they stay on the device),
+  // The list is copied into the map (a past frame is searched again at a
+  // longer baseline); its pixels set again (unless they stay on the device),
   // the map equals the one the backend made, and so may keep its device copy's tag.
   const int old_n = pixels_on_device_ ? 0 : static_cast<int>(map.edges.size());
 #pragma omp parallel for schedule(static) if (glue_threads_)
@@ -203,7 +260,7 @@ const EdgeMap& Detector::earlier_map(PastFrame& past) {
     const EdgePixel& e = map.edges[i];
     map.mask(e.y, e.x) = 0, map.index(e.y, e.x) = -1;
   }
-  std::swap(map.edges, past.edges);
+  map.edges = past.edges;
   const int n = pixels_on_device_ ? 0 : static_cast<int>(map.edges.size());
 #pragma omp parallel for schedule(static) if (glue_threads_)
   for (int i = 0; i < n; ++i) {
@@ -281,6 +338,9 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   const double untracked_sigma =
       config_.mode == Mode::mono ? config_.mono_translation_sigma : config_.tracker.prior_along_track_sigma;
   Eigen::Matrix3d step_covariance = untracked_sigma * untracked_sigma * Eigen::Matrix3d::Identity();
+  const double untracked_rotation_sigma = config_.tracker.prior_rotation_sigma;
+  Eigen::Matrix3d step_rotation_covariance =
+      untracked_rotation_sigma * untracked_rotation_sigma * Eigen::Matrix3d::Identity();
   bool propagate_depths = false;
   if (have_previous_) {
     const double dt = (frame.t - previous_t_) * 1e-9;
@@ -334,7 +394,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
       // Lost: stereo starts the map afresh rather than carry depths with a wrong
       // pose; mono, which could not, carries them with the prior.
       T = tr.lost ? prior.T_new_current : tr.T_new_current;
-      if (!tr.lost) step_covariance = tr.covariance.bottomRightCorner<3, 3>();
+      if (!tr.lost) step_covariance = tr.covariance.bottomRightCorner<3, 3>(), step_rotation_covariance = tr.covariance.topLeftCorner<3, 3>();
       propagate_depths = !tr.lost || config_.mode == Mode::mono;
       gyro_bias_.update(raw_prior, dt, &tr);
     }
@@ -365,14 +425,14 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
       for (int i = 0; i < n; ++i) {
         const DetectedEdge& e = previous_[i];
         Moved& m = moved_[i];
-        m.onto = -1;
+        m.onto = m.pixel = -1;
         if (!(e.rho > 0)) continue;
         const Propagated p = propagate({double(e.sx), double(e.sy)}, {e.rho, e.sigma * e.sigma}, T, geometry_,
                                        config_.process_sigma);
         if (!p.valid) continue;
         const int ix = static_cast<int>(std::lround(p.pixel.x())), iy = static_cast<int>(std::lround(p.pixel.y()));
         if (ix < 0 || iy < 0 || ix >= W || iy >= geometry_.height) continue;
-        m.onto = iy * W + ix, m.estimate = p.estimate;
+        m.onto = m.pixel = iy * W + ix, m.estimate = p.estimate;
       }
       constexpr int kFieldAhead = 16, kEdgeAhead = 8;
 #pragma omp for schedule(static)
@@ -393,13 +453,40 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
         m.onto = j;
       }
     }
+    std::vector<int>& holder = holder_;  // which old edge holds each new one (-1: none)
+    holder.assign(edges.size(), -1);
     for (int i = 0; i < n; ++i) {
       const Moved& m = moved_[i];
       if (m.onto < 0) continue;
       // Two old edges on one new one: the more certain wins (the first on a tie).
       if (state[m.onto].rho > 0 && state[m.onto].variance <= m.estimate.variance) continue;
       state[m.onto] = m.estimate;
+      holder[m.onto] = i;
       edges[m.onto].frames = previous_[i].frames + 1;
+    }
+    // An old edge left without a new one (beaten to its nearest, or its
+    // nearest turned the other way) takes a free new edge beside the pixel it
+    // landed in: a still camera's edges move between neighbouring pixels
+    // with the image noise, and each one left out would start afresh, its
+    // depth searched over the whole row, where a repeated texture matches.
+    // The new edge in a pixel (-1: none): the distance field's nearest, at distance 0.
+    const auto edge_at = [&](int pixel) { return squared[pixel] == 0 ? nearest[pixel] : -1; };
+    for (int i = 0; i < n; ++i) {
+      const Moved& m = moved_[i];
+      if (m.pixel < 0 || (m.onto >= 0 && holder[m.onto] == i)) continue;
+      const int px = m.pixel % W, py = m.pixel / W;
+      for (int k = 0; k < 9; ++k) {
+        const int qx = px + k % 3 - 1, qy = py + k / 3 - 1;
+        if (qx < 0 || qy < 0 || qx >= W || qy >= geometry_.height) continue;
+        const int j = edge_at(qy * W + qx);
+        if (j < 0 || holder[j] >= 0 || state[j].rho > 0 ||
+            !gradients_agree(previous_[i].gx, previous_[i].gy, edges[j].gx, edges[j].gy, cos_max))
+          continue;
+        state[j] = m.estimate;
+        holder[j] = i;
+        edges[j].frames = previous_[i].frames + 1;
+        break;
+      }
     }
   }
   r.ms.mapping = ms_since(t0);
@@ -411,16 +498,26 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   const bool pose_usable = !r.tracking_lost || config_.mode == Mode::mono;
   const Eigen::Isometry3d T_new_start = past_.empty() ? T : T * past_.back().T_frame_start;
   if (have_previous_ && pose_usable && previous_t_ != frame.t) {
-    // Forward motion gives one frame little parallax: look a few frames back.
-    PastFrame& earlier = past_.front();
-    // The steps since the earlier frame, each turned into the new frame's axes.
-    Eigen::Matrix3d translation_covariance = step_covariance;
-    for (std::size_t k = 1; k < past_.size(); ++k) {
-      const Eigen::Matrix3d R = (T_new_start * past_[k].T_frame_start.inverse()).linear();
-      translation_covariance += R * past_[k].step_covariance * R.transpose();
+    // Forward motion gives one frame little parallax: look a few frames back,
+    // and twice, four times as far for the edges that need it (temporal_update).
+    const int shortest = std::max(1, config_.mode == Mode::mono ? config_.mono_temporal_frames : config_.temporal_frames);
+    const int longest = std::max(shortest, config_.mode == Mode::mono ? config_.mono_temporal_long_frames : config_.temporal_long_frames);
+    const int kept = static_cast<int>(past_.size());
+    baselines_.clear();
+    for (int back = std::min(shortest, kept); back <= std::min(longest, kept); back *= 2) {
+      PastFrame& earlier = past_[static_cast<std::size_t>(kept - back)];
+      // The steps since the earlier frame, each turned into the new frame's axes.
+      Eigen::Matrix3d translation_covariance = step_covariance, rotation_covariance = step_rotation_covariance;
+      for (int k = kept - back + 1; k < kept; ++k) {
+        const Eigen::Matrix3d R = (T_new_start * past_[k].T_frame_start.inverse()).linear();
+        translation_covariance += R * past_[k].step_covariance * R.transpose();
+        rotation_covariance += R * past_[k].step_rotation_covariance * R.transpose();
+      }
+      baselines_.push_back(baseline_to(earlier, T_new_start * earlier.T_frame_start.inverse(), translation_covariance,
+                                       rotation_covariance));
+      if (back < shortest) break;  // the run's first frames: as far back as there is
     }
-    temporal_update(earlier_map(earlier), T_new_start * earlier.T_frame_start.inverse(), translation_covariance, edges,
-                    state);
+    temporal_update(baselines_, edges, state);
   }
   r.ms.temporal = ms_since(t0);
 
@@ -430,7 +527,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     backend_->finish_edges(right_edges_);
     r.ms.edges += ms_since(t0);
     t0 = std::chrono::steady_clock::now();
-    stereo_update(right_edges_, edges, state);
+    stereo_update(frame.left, frame.right, right_edges_, edges, state);
     r.ms.stereo = ms_since(t0);
   }
 #pragma omp parallel for schedule(static) if (glue_threads_)
@@ -474,7 +571,8 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   previous_.resize(edges.size());
 #pragma omp parallel for schedule(static) if (glue_threads_)
   for (int i = 0; i < n_edges; ++i) previous_[i] = edges[i];
-  const std::size_t keep = std::max(1, config_.mode == Mode::mono ? config_.mono_temporal_frames : config_.temporal_frames);
+  const std::size_t keep = std::max({1, config_.mode == Mode::mono ? config_.mono_temporal_frames : config_.temporal_frames,
+                                     config_.mode == Mode::mono ? config_.mono_temporal_long_frames : config_.temporal_long_frames});
   PastFrame now;
   if (past_.size() >= keep) {  // recycle the oldest list's buffer
     now = std::move(past_.front());
@@ -486,6 +584,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   now.device_tag = left_edges_.device_tag;
   now.T_frame_start = T_new_start;
   now.step_covariance = step_covariance;
+  now.step_rotation_covariance = step_rotation_covariance;
   past_.push_back(std::move(now));
   previous_t_ = frame.t;
   have_previous_ = true;

@@ -20,6 +20,7 @@
 #include "host/labelling.hpp"
 #include "host/motion_prior.hpp"
 #include "host/sonar_alarm.hpp"
+#include "host/stereo_match.hpp"
 #include "host/tracker.hpp"
 
 namespace thinobs {
@@ -36,10 +37,19 @@ struct DetectorConfig {
   SearchParams search;
   TrackerParams tracker;
   LabelParams labels;
-  // Stereo search range of a new edge [px] at 640 wide, scaled with the
-  // width; an edge with a depth searches around it, out to the disparity of 1 / max_rho.
-  double max_disparity_at_640 = 64;
+  // m: the nearest depth the stereo search looks at (0: the volume's near
+  // end, z_min). A new edge searches its row from disparity 0 to B f / this;
+  // an edge with a depth around it, within the same bounds.
+  double stereo_min_depth_m = 0;
   double stereo_sigma_px = 0.5;          // disparity noise of one clean stereo match [px]
+  // Stereo: candidates of the rows this many above and below count too (a
+  // pixel of vertical calibration error, a shallow edge's crossing pixel on
+  // the next row), each placed where its edge crosses the edge's own row.
+  int stereo_row_band = 1;
+  // Stereo: up to this many candidates a search are compared by the views'
+  // grey levels (StereoMatchParams); a search with more keeps their spread.
+  int stereo_max_listed = 32;
+  StereoMatchParams stereo_match;
   double propagate_match_px = 1.5;       // a propagated edge takes the new edge within this distance
   double process_sigma = 0.01;           // [1/m] per frame, what the motion model leaves out
   double mono_initial_rho = 0.5, mono_initial_sigma = 1.0;  // mono: a new edge's prior [1/m], fused with its first observation
@@ -57,6 +67,7 @@ struct DetectorConfig {
   // was in a trial, the vague depths dragged it (RESULTS.md, motion: AUCPR 0.116 -> 0.084).
   double mono_translation_sigma = 0.002;
   int mono_temporal_frames = 10;         // mono: the temporal search looks this many frames back
+  int mono_temporal_long_frames = 10;    // mono: temporal_long_frames
   // Mono: labels.depth_sigma_th in mono [m]. One camera's depths err more
   // (obstacle median error 16 px against stereo's 1.3), so it asks for more
   // certainty (RESULTS.md: at 0.11 m, false alarms 14 -> 20 %).
@@ -69,6 +80,14 @@ struct DetectorConfig {
   // motion gives them little parallax per frame; 4 frames at 20 Hz are 0.2 s
   // (RESULTS.md: more frames add drift, fewer lose cables).
   int temporal_frames = 4;
+  // ... and twice, four times as far, up to this many frames, for the edges
+  // whose flow across themselves at the shorter baseline is under
+  // temporal_min_flow px per 1/m of inverse depth (near the focus of
+  // expansion; a horizontal cable near the camera's height). Off by default
+  // (docs/DETECTOR.md: with 16 frames the standard set's depths improved and
+  // the validation set's false alarms grew).
+  int temporal_long_frames = 4;
+  double temporal_min_flow = 4;
   // [1/m]: the depths the temporal search looks over for a new edge (20 m to
   // 0.25 m); a stereo edge with a depth follows it as near as max_rho.
   double min_rho = 0.05, max_rho = 4.0;
@@ -79,6 +98,7 @@ struct DetectorConfig {
   double output_sigma_px = 8.0;          // results carry only edges whose disparity sigma is below this
   double min_aperture_cos = 0.3;         // a match's variance grows as 1/cos^2 of the angle between the
                                          // edge normal and the search line, up to 1/min_aperture_cos^2
+  double stereo_min_aperture_cos = 0.3;  // the same for the stereo search
   Volume volume = ground_robot_volume();
 };
 
@@ -128,11 +148,23 @@ class Detector {
   const Backend& backend() const { return *backend_; }
 
  private:
-  void stereo_update(const EdgeMap& right, std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state);
-  // Epipolar search from the new edges into an earlier frame's edge map.
-  // translation_covariance: of T_new_earlier's translation (m^2, new axes).
-  void temporal_update(const EdgeMap& earlier, const Eigen::Isometry3d& T_new_earlier,
-                       const Eigen::Matrix3d& translation_covariance, std::vector<DetectedEdge>& edges,
+  void stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right_image, const EdgeMap& right,
+                     std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state);
+  // An earlier frame the temporal search looks into: T (earlier <- new), and
+  // the covariance of its translation's length (m^2, the earlier frame's axes).
+  struct PastFrame;
+  struct Baseline {
+    PastFrame* earlier = nullptr;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    Eigen::Matrix3d length_covariance = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d rotation_covariance = Eigen::Matrix3d::Zero();  // rad^2
+  };
+  // translation_covariance: of T_new_earlier's translation (m^2, new axes); rotation_covariance: of its rotation.
+  Baseline baseline_to(PastFrame& earlier, const Eigen::Isometry3d& T_new_earlier,
+                       const Eigen::Matrix3d& translation_covariance, const Eigen::Matrix3d& rotation_covariance) const;
+  // Epipolar search from the new edges into earlier frames' edge maps, each
+  // edge into the first baseline (shortest first) that measures its depth.
+  void temporal_update(std::vector<Baseline>& baselines, std::vector<DetectedEdge>& edges,
                        std::vector<InverseDepth>& state);
 
   DetectorConfig config_;
@@ -167,8 +199,10 @@ class Detector {
     int strong = 0;
     std::uint64_t device_tag = 0;
     Eigen::Isometry3d T_frame_start = Eigen::Isometry3d::Identity();
-    // m^2: of the translation of the step into this frame (its own axes), as tracking knew it.
+    // m^2: of the translation of the step into this frame (its own axes), as tracking knew it;
+    // rad^2: of its rotation.
     Eigen::Matrix3d step_covariance = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d step_rotation_covariance = Eigen::Matrix3d::Zero();
   };
   std::deque<PastFrame> past_;
   std::int64_t frame_number_ = 0;
@@ -176,24 +210,34 @@ class Detector {
   const EdgeMap& earlier_map(PastFrame& past);
   EdgeMap earlier_edges_;
   std::int64_t earlier_number_ = -1;
+  // px: the largest disparity the stereo search looks at (B f / the nearest depth).
+  double max_disparity() const;
   // Buffers reused from frame to frame.
   EdgeMap left_edges_, right_edges_;
   DistanceField field_;
   std::vector<SearchRequest> requests_;
   std::vector<SearchResult> results_;
+  std::vector<float> listed_;  // the stereo search's candidates, stereo_max_listed a request
   std::vector<InverseDepth> state_;            // the new edges' depth state while it is built
   std::vector<TrackedEdge> tracked_, unconfirmed_;
   struct Segment {                             // a temporal search's epipolar segment
     Eigen::Vector3d a, b;
     double rho_lo, rho_hi;
     Eigen::Vector2d p0, dir;
+    int baseline = -1;                         // into which baseline (-1: none searched)
   };
   std::vector<Segment> segments_;
+  std::vector<Baseline> baselines_;
+  std::vector<int> baseline_edges_;
+  std::vector<SearchRequest> baseline_requests_;
+  std::vector<SearchResult> baseline_results_;
   struct Moved {                               // an old edge propagated: the new edge it lands on (-1: none)
     int onto = -1;
+    int pixel = -1;                            // the pixel it lands in (y W + x; -1: off the image)
     InverseDepth estimate;
   };
   std::vector<Moved> moved_;
+  std::vector<int> holder_;
   std::vector<std::size_t> labelled_;          // which edge a label input belongs to
   std::vector<LabelEdge> label_in_;
   std::vector<bool> obstacle_;

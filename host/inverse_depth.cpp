@@ -28,6 +28,13 @@ double landing_variance_px2(const Eigen::Vector3d& X, double rho, const Eigen::V
   return rho * rho * j.dot(b_covariance * j);
 }
 
+double rotation_landing_variance_px2(const Eigen::Vector3d& X, const Eigen::Vector2d& normal,
+                                     const Eigen::Matrix3d& rotation_covariance, const RectifiedGeometry& g) {
+  const Eigen::Vector3d j = g.projection_jacobian(X).transpose() * normal;
+  const Eigen::Vector3d k = X.cross(j);  // d(normal px) / d(dtheta): j . (dtheta x X) = dtheta . (X x j)
+  return k.dot(rotation_covariance * k);
+}
+
 InverseDepth fuse(const InverseDepth& prior, double measurement, double measurement_variance) {
   const double gain = prior.variance / (prior.variance + measurement_variance);
   InverseDepth post;

@@ -35,6 +35,11 @@ Propagated propagate(const Eigen::Vector2d& pixel, const InverseDepth& d, const 
 double landing_variance_px2(const Eigen::Vector3d& X, double rho, const Eigen::Vector2d& normal,
                             const Eigen::Matrix3d& b_covariance, const RectifiedGeometry& g);
 
+// px^2: the same for a rotation between the views known to covariance
+// `rotation_covariance` (rad^2): a rotation dtheta moves X by dtheta x X.
+double rotation_landing_variance_px2(const Eigen::Vector3d& X, const Eigen::Vector2d& normal,
+                                     const Eigen::Matrix3d& rotation_covariance, const RectifiedGeometry& g);
+
 // The Kalman update of a scalar state with a direct measurement of it.
 InverseDepth fuse(const InverseDepth& prior, double measurement, double measurement_variance);
 

@@ -10,10 +10,18 @@ namespace {
 
 constexpr int kGrowPasses = 16;  // a chain of joining edges grows by up to grow_cells cells a pass
 
-// An edge with its depth under a bound on its sigma (in metres), in S.
-bool in_volume(const LabelEdge& e, double depth_sigma_th, const RectifiedGeometry& g, const Volume& volume) {
-  return e.rho > 0 && e.sigma < depth_sigma_th * e.rho * e.rho &&
-         volume.contains(g.back_project(e.x, e.y, 1.0 / e.rho));
+// An edge with its depth under a bound on its sigma (in metres), in S, and
+// its ray inside S's sides over margin_sigmas of its depth's sigma either way.
+bool in_volume(const LabelEdge& e, double depth_sigma_th, double margin_sigmas, const RectifiedGeometry& g,
+               const Volume& volume) {
+  if (!(e.rho > 0 && e.sigma < depth_sigma_th * e.rho * e.rho)) return false;
+  const double z = 1.0 / e.rho;
+  if (!volume.contains(g.back_project(e.x, e.y, z))) return false;
+  if (margin_sigmas <= 0) return true;
+  const double dz = margin_sigmas * e.sigma * z * z;
+  Volume sides = volume;
+  sides.z_min = -1e30, sides.z_max = 1e30;
+  return sides.contains(g.back_project(e.x, e.y, z + dz)) && sides.contains(g.back_project(e.x, e.y, std::max(1e-3, z - dz)));
 }
 
 // Does a candidate lie at the depth of the labels within grow_cells cells?
@@ -39,7 +47,7 @@ int label_obstacles(const std::vector<LabelEdge>& edges, const RectifiedGeometry
   ws.labels.clear();
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const LabelEdge& e = edges[i];
-    if (e.frames < p.t_th || !in_volume(e, growth_th, g, volume)) continue;
+    if (e.frames < p.t_th || !in_volume(e, growth_th, p.ray_margin_sigmas, g, volume)) continue;
     const double bound = e.rho * e.rho * p.depth_sigma_th;
     if (e.frames > p.t_th && e.sigma < bound)
       obstacle[i] = true, ws.labels.push_back(i);

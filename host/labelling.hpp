@@ -45,6 +45,11 @@ struct LabelParams {
   double grow_sigma_factor = 3;  // growth: a joining edge's depth sigma under this times depth_sigma_th (0: no growth)
   int grow_cells = 2;            // ... with labels within this many cells (of n_t px) either way
   double grow_agree_sigmas = 2;  // ... whose mean depth is within this many of its depth sigmas
+  // An edge is inside S only when its ray is inside S's sides (not its near
+  // and far ends) from this many depth sigmas nearer to as many farther: a
+  // depth error moves a point along its ray, and the floor's edges lie just
+  // below S's lower side, where a small error lifts them in (0: the point alone).
+  double ray_margin_sigmas = 1;
 };
 
 struct LabelEdge {

@@ -20,6 +20,7 @@ add_executable(thinobs_tests
   test_edge_threshold.cpp
   test_tracker.cpp
   test_labelling.cpp
+  test_stereo_match.cpp
   test_config.cpp
   test_detector.cpp
   test_simd.cpp

@@ -188,8 +188,7 @@ TEST(Detector, FollowsAnApproachingPoleNearerThanTheNewEdgesRange) {
   const Sequence seq = Sequence::open(seq_dir);
   const fs::path out = test::scratch("det_pole_near");
   cli::run_detector(seq, out, {});
-  const DetectorConfig defaults;
-  const double new_edge_range = defaults.max_disparity_at_640 * seq.geometry().width / 640.0;
+  const double new_edge_range = 32;  // 64 px at 640 wide, the range new edges once searched
   const ResultFiles files{out};
   std::vector<double> errors, sigmas;
   for (const GroundTruthFrame& f : seq.gt_frames()) {
@@ -250,4 +249,56 @@ TEST(Detector, RefusesWhatItCannotDo) {
   RectifiedGeometry mono;
   mono.width = 64, mono.height = 48, mono.fx = mono.fy = 50, mono.cx = 31.5, mono.cy = 23.5;
   EXPECT_THROW(Detector(DetectorConfig{}, mono), std::invalid_argument) << "stereo mode without a baseline";
+}
+
+TEST(Detector, ARobotStandingStillSeesNoPhantom) {
+  // A corridor papered with real photographs (tiled: a repeated texture),
+  // the robot standing still for 3 s. The same scene frame after frame: a
+  // wrong stereo match of an edge that flickers between neighbouring pixels
+  // is not refuted by any motion, and repeated it becomes certain. Before a
+  // still camera's edges kept the depths of the old ones beside them, this
+  // run raised the vision alarm in 5 frames of the stop.
+  synth::SynthOptions o;
+  o.scene = "corridor";
+  o.seed = 211;
+  o.width = 320, o.height = 240;
+  o.variant.speed = 0.5;
+  o.variant.photos = {(test::data_dir() / "middlebury-aloe" / "aloeL.jpg").string(),
+                      (test::data_dir() / "euroc-v1-01-excerpt/mav0/cam0/data/1403715273262142976.png").string()};
+  o.variant.events = {{synth::MotionEvent::Kind::stop, 1.0, 4.0, 0, 0.5}};
+  o.imaging.gamma = 2.2, o.imaging.vignetting = 0.3;
+  const Sequence seq = Sequence::open(test::generated(o, "corridor_photos_stop_320x240_211"));
+  const fs::path out = test::scratch("det_still");
+  cli::run_detector(seq, out, {});
+  const auto frames = csv::read_result_frames(out / "frames.csv", stderr_reporter());
+  ASSERT_GT(frames.size(), 90u);
+  int vision = 0;
+  for (const ResultFrame& f : frames) vision += f.vision_alarm;
+  EXPECT_EQ(vision, 0) << "nothing is in the volume in this corridor";
+}
+
+TEST(Detector, AnObstacleStaysAlarmedWhileTheRobotStandsBeforeIt) {
+  // A cable 12 cm above the camera; the robot stops 0.5-0.7 m before it and stands for 1.5 s.
+  synth::SynthOptions o;
+  o.scene = "cable";
+  o.seed = 5;
+  o.width = 320, o.height = 240;
+  o.frames = 130;
+  o.variant.speed = 0.4;
+  o.variant.thickness_mm = 6;
+  o.variant.contrast = synth::Contrast::dark;
+  o.variant.height_offset_m = 0.12;
+  o.variant.events = {{synth::MotionEvent::Kind::stop, 4.5, 10.0, 0, 0.5}};
+  const Sequence seq = Sequence::open(test::generated(o, "cable_stand_320x240_5"));
+  const fs::path out = test::scratch("det_stand");
+  cli::run_detector(seq, out, {});
+  const auto frames = csv::read_result_frames(out / "frames.csv", stderr_reporter());
+  ASSERT_EQ(frames.size(), seq.gt_frames().size());
+  int standing = 0, alarmed = 0;
+  for (std::size_t i = 100; i < frames.size(); ++i) {  // from 5 s on the robot stands
+    ASSERT_TRUE(seq.gt_frames()[i].obstacle_in_volume) << "frame " << i;
+    ++standing;
+    alarmed += frames[i].alarm;
+  }
+  EXPECT_EQ(alarmed, standing) << "every standing frame keeps the alarm";
 }

@@ -104,3 +104,27 @@ TEST(Labelling, LabelsGrowIntoEdgesNextToThemAtTheirDepth) {
   label_obstacles(e, geometry(), kVolume, off, o, ws);
   for (std::size_t i = 60; i < e.size(); ++i) EXPECT_FALSE(o[i]) << "edge " << i;
 }
+
+TEST(Labelling, AFloorEdgeLiftedIntoTheVolumeByItsDepthErrorIsNotAnObstacle) {
+  // vga: the camera 0.30 m above the floor, S's bottom 3 cm above it (y_max
+  // 0.27). A floor edge 1 m ahead seen 12 % too near, with a depth sigma of
+  // 5 cm: its point lies 6 mm inside S, but one sigma farther along its ray
+  // it lies below S's bottom. A wire at the same place and sigma, 10 cm up, stays.
+  const RectifiedGeometry g = geometry();
+  const auto row_of = [&](double height_below_camera, double z) { return static_cast<int>(std::lround(g.cy + g.fy * height_below_camera / z)); };
+  std::vector<LabelEdge> e;
+  for (int x = 250; x < 310; ++x) {
+    const double z_true = 1.0, z_seen = 0.88;  // the floor's row at 1 m, its depth 12 % short
+    e.push_back({x, row_of(0.30, z_true), 1.0 / z_seen, 0.05 / (z_seen * z_seen), 5});
+  }
+  for (int x = 250; x < 310; ++x) e.push_back({x, row_of(0.20, 1.0), 1.0, 0.05, 5});
+  LabelParams p;
+  p.grow_sigma_factor = 0;
+  p.ray_margin_sigmas = 0;
+  auto o = label_obstacles(e, g, kVolume, p);
+  ASSERT_TRUE(o[0]) << "on its point alone the lifted floor edge is inside S";
+  p.ray_margin_sigmas = 1;
+  o = label_obstacles(e, g, kVolume, p);
+  for (int i = 0; i < 60; ++i) EXPECT_FALSE(o[i]) << "floor edge " << i;
+  for (int i = 60; i < 120; ++i) EXPECT_TRUE(o[i]) << "wire edge " << i;
+}

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Reproduces every number of docs/RESULTS.md: renders the standard set, runs the
-# SGBM baseline (both modes) and the detector (stereo and mono) on it and on the Middlebury pair,
-# and scores them.
+# Reproduces every number of docs/RESULTS.md: renders the standard and the
+# validation set, runs the detector (stereo and mono) and the SGBM baseline
+# on both, and scores them, then the real pairs. About an hour on 2 cores;
+# 5 GB of sequences. A run already there is kept.
 # Usage: tools/reproduce_results.sh [WORK_DIR]   (default ./results-work)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,30 +11,10 @@ bin=${THINOBS:-build/thinobs}
 mkdir -p "$work"
 
 [ -d "$work/seqs" ] || "$bin" synth --set standard -o "$work/seqs"
-for mode in sgbm 3way; do
-  for seq in "$work"/seqs/*/; do
-    name=$(basename "$seq")
-    [ -f "$work/runs-$mode/$name/summary.json" ] || "$bin" sgbm "$seq" -o "$work/runs-$mode/$name" --sgbm-mode "$mode"
-  done
-  "$bin" eval --set "$work/seqs" "$work/runs-$mode" --json "$work/eval-$mode.json" --plot "$work/curves-$mode.png" \
-    | tee "$work/eval-$mode.txt"
+[ -d "$work/val" ] || bash tools/render_validation_set.sh "$work/val"
+for set in seqs val; do
+  tools/run_set.sh "$work/$set" "$work/runs-$set-stereo" thinobs
+  tools/run_set.sh "$work/$set" "$work/runs-$set-mono" thinobs --mode mono
+  tools/run_set.sh "$work/$set" "$work/runs-$set-sgbm" sgbm
 done
-
-for mode in stereo mono; do
-  runs=runs-thinobs
-  [ "$mode" = mono ] && runs=runs-mono
-  for seq in "$work"/seqs/*/; do
-    name=$(basename "$seq")
-    [ -f "$work/$runs/$name/summary.json" ] || "$bin" run "$seq" -o "$work/$runs/$name" --mode "$mode"
-  done
-  "$bin" eval --set "$work/seqs" "$work/$runs" --json "$work/eval-$runs.json" --plot "$work/curves-$runs.png" \
-    | tee "$work/eval-$runs.txt"
-done
-
-"$bin" import-middlebury tests/data/middlebury-aloe -o "$work/middlebury-aloe"
-"$bin" sgbm "$work/middlebury-aloe" -o "$work/middlebury-aloe-sgbm"
-"$bin" eval "$work/middlebury-aloe" "$work/middlebury-aloe-sgbm" --json "$work/middlebury-sgbm.json" \
-  | tee "$work/middlebury-sgbm.txt"
-"$bin" run "$work/middlebury-aloe" -o "$work/middlebury-aloe-thinobs"
-"$bin" eval "$work/middlebury-aloe" "$work/middlebury-aloe-thinobs" --json "$work/middlebury-thinobs.json" \
-  | tee "$work/middlebury-thinobs.txt"
+bash tools/score_real_pairs.sh "$work/real"

@@ -95,7 +95,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     row.nearest_obstacle_m = r.nearest_obstacle_m;
     row.ms = r.ms.total;
     writer.write(row, disparity, sigma, obstacle,
-                 opt.overlay ? draw_overlay(frame->left, disparity, obstacle, row, opt.config.max_disparity_at_640 * g.width / 640.0)
+                 opt.overlay ? draw_overlay(frame->left, disparity, obstacle, row, g.disparity_scale() / opt.config.volume.z_min)
                              : cv::Mat());
     sum.edges += r.ms.edges, sum.distance += r.ms.distance, sum.tracking += r.ms.tracking, sum.stereo += r.ms.stereo;
     sum.temporal += r.ms.temporal;
