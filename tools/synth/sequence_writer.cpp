@@ -178,6 +178,20 @@ int write_sequence(const SynthOptions& opt, const fs::path& out, const Progress&
   return frames;
 }
 
+namespace {
+// What every entry of a set pins.
+SynthOptions set_entry_options(const char* scene, std::uint64_t seed, int width, int height, double speed,
+                               double thickness_mm) {
+  SynthOptions o;
+  o.scene = scene;
+  o.seed = seed;
+  o.width = width, o.height = height;
+  o.variant.speed = speed;
+  o.variant.thickness_mm = thickness_mm;
+  return o;
+}
+}  // namespace
+
 std::vector<SetEntry> standard_set() {
   struct Row {
     const char* name;
@@ -207,12 +221,7 @@ std::vector<SetEntry> standard_set() {
   };
   std::vector<SetEntry> out;
   for (const Row& r : rows) {
-    SynthOptions o;
-    o.scene = r.scene;
-    o.seed = r.seed;
-    o.width = r.w, o.height = r.h;
-    o.variant.speed = r.speed;
-    o.variant.thickness_mm = r.thickness_mm;
+    SynthOptions o = set_entry_options(r.scene, r.seed, r.w, r.h, r.speed, r.thickness_mm);
     o.variant.contrast = r.contrast;
     o.render.motion_blur = r.blur;
     out.push_back({r.name, o});
@@ -297,13 +306,8 @@ std::vector<SetEntry> validation_set(const std::vector<fs::path>& photo_dirs) {
   };
   std::vector<SetEntry> out;
   for (const Row& r : rows) {
-    SynthOptions o;
-    o.scene = r.scene;
-    o.seed = r.seed;
-    o.width = r.w, o.height = r.h;
+    SynthOptions o = set_entry_options(r.scene, r.seed, r.w, r.h, r.speed, r.thickness_mm);
     o.frames = r.frames;
-    o.variant.speed = r.speed;
-    o.variant.thickness_mm = r.thickness_mm;
     o.variant.contrast = r.contrast;
     o.variant.obstacle_albedo = r.albedo;
     o.variant.height_offset_m = r.height_offset;
