@@ -60,7 +60,7 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"tracker", "min_match_share", &c.tracker.min_match_share, "or fewer than this share of the tracked edges"},
       {"mapping", "stereo_min_depth_m", &c.stereo_min_depth_m, "m: nearest depth the stereo search looks at: a new edge searches disparities up to B f / this (0: the volume's z_min)"},
       {"mapping", "stereo_sigma_px", &c.stereo_sigma_px, "px: disparity noise of one clean stereo match"},
-      {"mapping", "stereo_row_band", &c.stereo_row_band, "rows above and below the edge's whose edges are stereo candidates too"},
+      {"mapping", "stereo_row_band", &c.stereo_row_band, "a steep edge's (normal within 45 degrees of the row) stereo candidates include the edges of this many rows above and below"},
       {"mapping", "stereo_max_listed", &c.stereo_max_listed, "stereo candidates compared by grey levels, at most (more: their spread stands)"},
       {"stereo_match", "window_radius", &c.stereo_match.window_radius, "px: the views are compared over (2r + 1)^2 pixels (ZNCC)"},
       {"stereo_match", "equal_merit_factor", &c.stereo_match.equal_merit_factor, "candidates whose 1 - ZNCC is within this factor of the best's ..."},

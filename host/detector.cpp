@@ -75,14 +75,34 @@ void Detector::stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right
     q.t_min = static_cast<float>(std::ceil(lo));
     q.t_max = static_cast<float>(hi);
   }
-  // Every candidate of the row (and the rows beside it) listed, for the
-  // choice by the two views' grey levels.
+  // Every candidate of the row listed, for the choice by the two views'
+  // grey levels; a steep edge's also on the rows beside (stereo_row_band).
+  // A shallow edge's neighbouring rows hold the same edge shifted along
+  // them, placed on its own row by an extrapolation its slope makes long:
+  // on a horizontal cable they made candidates at several places, and no
+  // measurement (the demo's cable: hit rate 0.59 without them, 0.06 with).
   SearchParams params = config_.search;
-  params.row_band = config_.stereo_row_band;
   params.max_listed = config_.stereo_max_listed;
-  backend_->search(right, requests_, params, results_, &listed_);
-  const double quantisation = config_.stereo_sigma_px * config_.stereo_sigma_px;
   const std::size_t K = static_cast<std::size_t>(params.max_listed);
+  for (auto& part : stereo_parts_) part.edges.clear(), part.requests.clear();
+  for (int i = 0; i < n; ++i) {
+    const bool steep = edges[i].gx * edges[i].gx >= 0.5f * (edges[i].gx * edges[i].gx + edges[i].gy * edges[i].gy);
+    StereoPart& part = stereo_parts_[steep ? 1 : 0];
+    part.edges.push_back(i);
+    part.requests.push_back(requests_[i]);
+  }
+  results_.resize(edges.size());
+  candidates_of_.resize(edges.size());
+  for (int k = 0; k < 2; ++k) {
+    StereoPart& part = stereo_parts_[k];
+    params.row_band = k == 1 ? config_.stereo_row_band : 0;
+    backend_->search(right, part.requests, params, part.results, &part.listed);
+    for (std::size_t j = 0; j < part.edges.size(); ++j) {
+      results_[part.edges[j]] = part.results[j];
+      candidates_of_[part.edges[j]] = part.listed.data() + j * K;
+    }
+  }
+  const double quantisation = config_.stereo_sigma_px * config_.stereo_sigma_px;
 #pragma omp parallel for schedule(dynamic, 256) if (glue_threads_)  // the choices cost unevenly; each edge its own
   for (int i = 0; i < n; ++i) {
     SearchResult s = results_[i];
@@ -92,12 +112,12 @@ void Detector::stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right
     // compared: ambiguous, no measurement.
     if (s.count > 1) {
       if (static_cast<std::size_t>(s.count) > K) continue;
-      StereoChoice c = stereo_places(&listed_[i * K], s.count, config_.stereo_match);
+      StereoChoice c = stereo_places(candidates_of_[i], s.count, config_.stereo_match);
       // At several places, a new edge's candidates (its whole row) are
       // compared by the views' grey levels, and so are a propagated edge's
       // (within its 2-sigma interval) unless compare_propagated is off.
       if (c.places > 1 && (config_.stereo_match.compare_propagated || !(state[i].rho > 0)))
-        c = choose_stereo_match(left_image, right_image, edges[i].x, edges[i].y, &listed_[i * K], s.count,
+        c = choose_stereo_match(left_image, right_image, edges[i].x, edges[i].y, candidates_of_[i], s.count,
                                 config_.stereo_match);
       if (c.count == 0 || c.places > 1) continue;  // nothing like the edge, or alike at several places: no measurement
       s.mean_t = static_cast<float>(c.mean), s.variance = static_cast<float>(c.variance);

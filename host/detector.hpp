@@ -6,6 +6,7 @@
 // frame's edges onto the new ones (LM with the motion prior) -> propagation of
 // their inverse depths -> stereo search in [u - 2 sigma_u, u + 2 sigma_u]
 // (the whole row for a new edge) fused by EKF -> labelling -> alarms.
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -42,9 +43,10 @@ struct DetectorConfig {
   // an edge with a depth around it, within the same bounds.
   double stereo_min_depth_m = 0;
   double stereo_sigma_px = 0.5;          // disparity noise of one clean stereo match [px]
-  // Stereo: candidates of the rows this many above and below count too (a
-  // pixel of vertical calibration error, a shallow edge's crossing pixel on
-  // the next row), each placed where its edge crosses the edge's own row.
+  // Stereo: for a steep edge (its normal within 45 degrees of the row) the
+  // candidates of the rows this many above and below count too (a pixel of
+  // vertical calibration error, its crossing pixel on the next row in the
+  // other view), each placed where its edge crosses the edge's own row.
   int stereo_row_band = 1;
   // Stereo: up to this many candidates a search are compared by the views'
   // grey levels (StereoMatchParams); a search with more keeps their spread.
@@ -217,7 +219,16 @@ class Detector {
   DistanceField field_;
   std::vector<SearchRequest> requests_;
   std::vector<SearchResult> results_;
-  std::vector<float> listed_;  // the stereo search's candidates, stereo_max_listed a request
+  // The stereo search in two parts, the steep edges' with the row band and
+  // the shallow ones' without, and where each edge's candidates are listed.
+  struct StereoPart {
+    std::vector<int> edges;
+    std::vector<SearchRequest> requests;
+    std::vector<SearchResult> results;
+    std::vector<float> listed;
+  };
+  std::array<StereoPart, 2> stereo_parts_;
+  std::vector<const float*> candidates_of_;
   std::vector<InverseDepth> state_;            // the new edges' depth state while it is built
   std::vector<TrackedEdge> tracked_, unconfirmed_;
   struct Segment {                             // a temporal search's epipolar segment

@@ -48,8 +48,10 @@ struct LabelParams {
   // An edge is inside S only when its ray is inside S's sides (not its near
   // and far ends) from this many depth sigmas nearer to as many farther: a
   // depth error moves a point along its ray, and the floor's edges lie just
-  // below S's lower side, where a small error lifts them in (0: the point alone).
-  double ray_margin_sigmas = 1;
+  // below S's lower side, where a small error lifts them in (0: the point
+  // alone). Two sigmas: a floor edge's stereo match, repeated frame after
+  // frame, errs the same way each time, so one sigma is passed too often.
+  double ray_margin_sigmas = 2;
 };
 
 struct LabelEdge {

@@ -71,6 +71,26 @@ TEST(Detector, NoAlarmInTheObstacleFreeCorridor) {
   EXPECT_GT(empty, 40);
 }
 
+TEST(Detector, AHorizontalCableIsAlarmedAllTheWayIn) {
+  // A 5 mm cable across the path near the camera's height: its edges lie
+  // along the rows. Searched on the rows beside too, each crossing was
+  // extrapolated along the edge to far-apart places: no stereo measurement,
+  // and the alarm came in 79 % of the frames with the cable inside S.
+  synth::SynthOptions o;
+  o.scene = "cable";
+  o.seed = 8;
+  o.width = 320, o.height = 240;
+  o.variant.speed = 0.5;
+  o.variant.thickness_mm = 5;
+  o.variant.contrast = synth::Contrast::dark;
+  const fs::path seq_dir = test::generated(o, "cable_5mm_dark_320x240_8");
+  const fs::path out = test::scratch("det_cable_run");
+  cli::run_detector(Sequence::open(seq_dir), out, {});
+  const auto j = eval::to_json(eval::evaluate_run(seq_dir, out));
+  EXPECT_EQ(j["alarms"]["collisions"].get<int>(), 0);
+  EXPECT_GT(j["alarms"]["hit_rate"].get<double>(), 0.95) << j.dump();
+}
+
 TEST(Detector, MonoWithOdometryAlarmsBeforeThePole) {
   // One camera: depths from the temporal search alone, metric through odom0.
   const fs::path seq_dir = pole_sequence();

@@ -123,7 +123,7 @@ TEST(Labelling, AFloorEdgeLiftedIntoTheVolumeByItsDepthErrorIsNotAnObstacle) {
   p.ray_margin_sigmas = 0;
   auto o = label_obstacles(e, g, kVolume, p);
   ASSERT_TRUE(o[0]) << "on its point alone the lifted floor edge is inside S";
-  p.ray_margin_sigmas = 1;
+  p.ray_margin_sigmas = LabelParams{}.ray_margin_sigmas;
   o = label_obstacles(e, g, kVolume, p);
   for (int i = 0; i < 60; ++i) EXPECT_FALSE(o[i]) << "floor edge " << i;
   for (int i = 60; i < 120; ++i) EXPECT_TRUE(o[i]) << "wire edge " << i;
