@@ -51,6 +51,7 @@ add_library(thinobs STATIC
   host/gyro_bias.cpp
   host/inverse_depth.cpp
   host/tracker.cpp
+  host/image_noise.cpp
   host/labelling.cpp
   host/stereo_match.cpp
   host/detector.cpp

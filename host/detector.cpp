@@ -1,4 +1,5 @@
 #include "host/detector.hpp"
+#include "host/image_noise.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -44,6 +45,10 @@ Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geomet
                        std::lround(c.target_edges * (double(geometry.width) * geometry.height / (640.0 * 480.0))));
                    return c;
                  }()),
+      gradient_noise_per_grey_(gradient_noise_sigma(1.0, edge_plan(config.edges))),
+      alarm_edges_(static_cast<int>(
+          std::lround((config.mode == Mode::mono ? config.mono_alarm_edges : config.labels.alarm_edges) *
+                      std::sqrt(double(geometry.width) * geometry.height / (640.0 * 480.0))))),
       gyro_bias_(config.tracker) {
   if (config_.mode == Mode::stereo && !(geometry_.baseline > 0))
     throw std::invalid_argument("stereo mode needs a stereo pair (the geometry has no baseline)");
@@ -310,7 +315,14 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
 
   // 1. Edges of both views (same thresholds), and the distance field of the left ones.
   auto t0 = std::chrono::steady_clock::now();
-  EdgePlan plan = edge_plan(threshold_.params());
+  // The flank boost's floor from this frame's noise (both views alike: one kind of camera).
+  const double gradient_noise = gradient_noise_per_grey_ * image_noise_sigma(frame.left, noise_scratch_);
+  const auto plan_now = [&] {
+    EdgeParams p = threshold_.params();
+    p.boost_floor = p.noise_floor_sigmas * gradient_noise;
+    return edge_plan(p);
+  };
+  EdgePlan plan = plan_now();
   backend_->edges(frame.left, plan, left_edges_);
   // The first frame has no earlier one to have set the thresholds: a few
   // passes over it bring the count near the target (the start value gave a
@@ -319,7 +331,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     const int count = static_cast<int>(left_edges_.edges.size());
     if (threshold_.near_target(count)) break;
     threshold_.update(count);
-    plan = edge_plan(threshold_.params());
+    plan = plan_now();
     backend_->edges(frame.left, plan, left_edges_);
   }
   threshold_.update(static_cast<int>(left_edges_.edges.size()));
@@ -473,6 +485,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
         m.onto = j;
       }
     }
+    const int counted = T.translation().norm() >= config_.count_min_step_m ? 1 : 0;
     std::vector<int>& holder = holder_;  // which old edge holds each new one (-1: none)
     holder.assign(edges.size(), -1);
     for (int i = 0; i < n; ++i) {
@@ -482,7 +495,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
       if (state[m.onto].rho > 0 && state[m.onto].variance <= m.estimate.variance) continue;
       state[m.onto] = m.estimate;
       holder[m.onto] = i;
-      edges[m.onto].frames = previous_[i].frames + 1;
+      edges[m.onto].frames = previous_[i].frames + counted;
     }
     // An old edge left without a new one (beaten to its nearest, or its
     // nearest turned the other way) takes a free new edge beside the pixel it
@@ -504,7 +517,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
           continue;
         state[j] = m.estimate;
         holder[j] = i;
-        edges[j].frames = previous_[i].frames + 1;
+        edges[j].frames = previous_[i].frames + counted;
         break;
       }
     }
@@ -580,7 +593,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     if (!label_workspace_.grown[k]) nearest = std::min(nearest, geometry_.back_project(e.sx, e.sy, 1.0 / e.rho).norm());
   }
   if (labelled) r.nearest_obstacle_m = nearest;
-  r.vision_alarm = labelled >= config_.labels.alarm_edges;
+  r.vision_alarm = labelled >= alarm_edges_;
   if (sonar_) {
     for (const SonarReading& s : frame.sonar) sonar_->add(s);
     r.sonar_alarm = sonar_->alarm();

@@ -29,7 +29,10 @@ namespace thinobs {
 enum class Mode { stereo, mono };
 
 struct DetectorConfig {
-  DetectorConfig() { threshold.target_edges = 12000; }  // REBVO's 12,000-16,000 at 640x480
+  // REBVO keeps 12,000-16,000 at 640x480; twice that reaches the thin
+  // structures that texture elsewhere would leave under the threshold
+  // (docs/DETECTOR.md step 1).
+  DetectorConfig() { threshold.target_edges = 24000; }
   Mode mode = Mode::stereo;
   std::string backend = "simd";  // simd (the CPU default), ref (the reference, for reading) or opencl
   std::string opencl_device;     // the OpenCL device (host/opencl/device.hpp); empty: the default one
@@ -53,6 +56,11 @@ struct DetectorConfig {
   int stereo_max_listed = 32;
   StereoMatchParams stereo_match;
   double propagate_match_px = 1.5;       // a propagated edge takes the new edge within this distance
+  // m: a frame counts toward its edges' t (labels.t_th) only when the camera
+  // moved this far since the last: from one place the same view repeats the
+  // same stereo error, and a robot standing still saw wrong matches of a
+  // repeated texture confirmed frame after frame.
+  double count_min_step_m = 0.002;
   double process_sigma = 0.01;           // [1/m] per frame, what the motion model leaves out
   double mono_initial_rho = 0.5, mono_initial_sigma = 1.0;  // mono: a new edge's prior [1/m], fused with its first observation
   // Mono: only edges whose inverse-depth sigma [1/m] is below this carry the
@@ -77,6 +85,10 @@ struct DetectorConfig {
   // Mono: labels.t_th in mono. Its depth grows from parallax frame by frame:
   // one frame sooner raised its false alarms 14 -> 17 % (RESULTS.md).
   int mono_t_th = 2;
+  // Mono: labels.alarm_edges in mono. Fewer of its edges pass those two, on
+  // an obstacle as on a wrong patch: at stereo's 60, std's fast blurred
+  // catenary was never alarmed (a collision); at 30 std's false alarms 1.3 %.
+  int mono_alarm_edges = 30;
   // Stereo: the temporal search looks this many frames back (the paper: 1).
   // Edges along the baseline get their depth from it alone, and forward
   // motion gives them little parallax per frame; 4 frames at 20 Hz are 0.2 s
@@ -180,6 +192,9 @@ class Detector {
   // reads only their lists, and the backend searches and transforms its own copies.
   bool pixels_on_device_;
   EdgeThreshold threshold_;
+  std::vector<float> noise_scratch_;
+  double gradient_noise_per_grey_;  // gradient noise sigma per grey level of image noise (the blur's alone)
+  int alarm_edges_;                 // labels.alarm_edges at this image size
   std::optional<SonarAlarm> sonar_;
   // The previous frame's edges and their depth state.
   bool have_previous_ = false;

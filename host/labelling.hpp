@@ -38,10 +38,13 @@ struct LabelParams {
   int cnt_l = 20, cnt_h = 4000;  // filter small components only between these counts
   int n_t = 4;             // neighbourhood: L1 distance under n_t, on an image shrunk by n_t
   int min_component = 12;  // obstacle pixels a component needs to stay
-  // Vision alarm at this many obstacle edges: a wrongly placed patch of floor
-  // or wall texture had up to 19 on the standard set, at 320 as at 640 wide,
-  // while a thin obstacle inside S spans 100 px and more even at 320 wide.
-  int alarm_edges = 30;
+  // Vision alarm at this many obstacle edges at 640x480, scaled with the
+  // image's linear size (an obstacle's outline, and its edges, grow with it;
+  // the detector scales it): a wrongly placed patch of floor or wall texture
+  // has up to about 20 per 12,000 edges of the budget (threshold.target_edges
+  // 24,000: 60), while a thin obstacle inside S spans 100 px and more, two
+  // flanks of edges.
+  int alarm_edges = 60;
   double grow_sigma_factor = 3;  // growth: a joining edge's depth sigma under this times depth_sigma_th (0: no growth)
   int grow_cells = 2;            // ... with labels within this many cells (of n_t px) either way
   double grow_agree_sigmas = 2;  // ... whose mean depth is within this many of its depth sigmas

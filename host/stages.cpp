@@ -34,6 +34,7 @@ EdgePlan edge_plan(const EdgeParams& p) {
   plan.high_sq = squared_threshold(p.high_threshold);
   plan.low_sq = squared_threshold(std::min(p.low_threshold, p.high_threshold));
   plan.line_boost = p.line_boost != 0 ? 1 : 0;
+  plan.boost_floor_sq = squared_threshold(std::max(0.0, p.boost_floor));
   return plan;
 }
 

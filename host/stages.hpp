@@ -32,6 +32,12 @@ struct EdgeParams {
   // strong (host/stage_formulas.h): its gradient is weaker than a step's of
   // the same contrast by its width over the blur.
   int line_boost = 1;  // 1: on, 0: off
+  // Sensor noise has crossings with opposite gradients close by everywhere:
+  // only a crossing whose own gradient is this many sigmas of the frame's
+  // gradient noise (host/image_noise.hpp) may be raised (0: any).
+  double noise_floor_sigmas = 3;
+  // grey levels / px: that floor for this frame (set by the detector; 0: none).
+  double boost_floor = 0;
 };
 
 // The integer form of EdgeParams that every backend computes with; made once
@@ -42,6 +48,7 @@ struct EdgePlan {
   std::vector<int> taps0, taps1;       // odd-length symmetric Gaussian kernels
   std::int32_t high_sq = 0, low_sq = 0;  // squared thresholds in gradient units
   int line_boost = 1;                    // 1: thin structures' flanks boosted (EdgeParams::line_boost)
+  std::int32_t boost_floor_sq = 0;       // squared: a crossing under it is never boosted (EdgeParams::boost_floor)
   // Gradient units: central difference of the 1/16-level blur, i.e. 32 per grey level per px.
   static constexpr double kGradientScale = 2 << kBlurBits;
 };

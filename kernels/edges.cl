@@ -222,7 +222,7 @@ static inline void blur_gradient(__global const ushort* b0, int W, int H, int x,
 // whose first crossing along its gradient line either way is its other
 // flank, takes the boosted level. Each work-item writes its own pixels only.
 __kernel void boost_lines(__global const ushort* b0, __global const uchar* crossings, int W, int H, int high_sq,
-                          int low_sq, __global uchar* level, __global uchar* mask) {
+                          int low_sq, int boost_floor_sq, __global uchar* level, __global uchar* mask) {
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
   if (y >= H) return;
   for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x) {
@@ -231,7 +231,7 @@ __kernel void boost_lines(__global const ushort* b0, __global const uchar* cross
     int gx, gy;
     blur_gradient(b0, W, H, x, y, &gx, &gy);
     const long m2 = (long)gx * gx + (long)gy * gy;
-    if (!(m2 * THINOBS_LINE_BOOST_SQ >= low_sq)) continue;
+    if (!(m2 * THINOBS_LINE_BOOST_SQ >= low_sq) || m2 < boost_floor_sq) continue;
     int flank = 0;
     float nx, ny;
     line_direction(gx, gy, &nx, &ny);

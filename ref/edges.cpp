@@ -84,7 +84,8 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) {
       if (!crossing(y, x)) continue;
       std::int64_t m2 = std::int64_t{gx(y, x)} * gx(y, x) + std::int64_t{gy(y, x)} * gy(y, x);
       // Only where the boost could raise the level is the walk taken.
-      if (plan.line_boost && m2 < plan.high_sq && m2 * THINOBS_LINE_BOOST_SQ >= plan.low_sq && flank(x, y))
+      if (plan.line_boost && m2 < plan.high_sq && m2 * THINOBS_LINE_BOOST_SQ >= plan.low_sq && m2 >= plan.boost_floor_sq &&
+          flank(x, y))
         m2 *= THINOBS_LINE_BOOST_SQ;
       level(y, x) = m2 >= plan.high_sq ? 2 : (m2 >= plan.low_sq ? 1 : 0);
     }

@@ -66,7 +66,7 @@ void replicate_border(std::int32_t* padded_row, int width) {
 // lower neighbour wins ties: "first"). Replicated borders make an outside
 // neighbour equal to the pixel, which never crosses, as in the reference.
 template <class V, class Abs, class Select>
-V level_of(V d, V left, V right, V up, V down, V gx, V gy, V high, V low, Abs abs, Select select) {
+V level_of(V d, V left, V right, V up, V down, V gx, V gy, V high, V low, V boost_floor, Abs abs, Select select) {
   const V zero(0), ad = abs(d);
   const auto positive = d >= zero;
   const auto crosses = [&](V e, bool first) {
@@ -78,7 +78,7 @@ V level_of(V d, V left, V right, V up, V down, V gx, V gy, V high, V low, Abs ab
   // 4 marks a crossing, whatever its level (0, 1 or 2) below; 8 one that a
   // thin structure's boost could raise (host/stage_formulas.h).
   const V level = select(m2 >= high, V(2), select(m2 >= low, V(1), zero));
-  const V raisable = select(!(m2 >= high) && m2 * V(THINOBS_LINE_BOOST_SQ) >= low, V(8), zero);
+  const V raisable = select(!(m2 >= high) && m2 * V(THINOBS_LINE_BOOST_SQ) >= low && m2 >= boost_floor, V(8), zero);
   return select(crossing, V(4) + level + raisable, zero);
 }
 
@@ -184,7 +184,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
     std::uint8_t* crossing = ws.crossing.data() + static_cast<std::size_t>(y) * W;
     std::int16_t* grad_x = ws.grad_x.data() + static_cast<std::size_t>(y) * W;
     std::int16_t* grad_y = ws.grad_y.data() + static_cast<std::size_t>(y) * W;
-    const Lanes high(plan.high_sq), low(plan.low_sq);
+    const Lanes high(plan.high_sq), low(plan.low_sq), boost_floor(plan.boost_floor_sq);
     const auto lanes_abs = [](Lanes v) { return xsimd::abs(v); };
     const auto lanes_select = [](auto m, Lanes a, Lanes b) { return xsimd::select(m, a, b); };
     int x = 0;
@@ -192,7 +192,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
     for (; x + kLanes <= W; x += kLanes) {
       const auto L = [](const std::int32_t* p) { return Lanes::load_unaligned(p); };
       const Lanes v = level_of(L(dc + x), L(dc + x - 1), L(dc + x + 1), L(du + x), L(dd + x), L(bc + x + 1) - L(bc + x - 1),
-                               L(bd + x) - L(bu + x), high, low, lanes_abs, lanes_select);
+                               L(bd + x) - L(bu + x), high, low, boost_floor, lanes_abs, lanes_select);
       v.store_aligned(lv);
       for (int k = 0; k < kLanes; ++k) level[x + k] = static_cast<std::uint8_t>(lv[k] & 3), crossing[x + k] = static_cast<std::uint8_t>(lv[k] >> 2);
       if (plan.line_boost) {  // the gradient kept for the flank test (its magnitude fits 16 bits)
@@ -208,7 +208,8 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
       const auto scalar_abs = [](std::int32_t v) { return v < 0 ? -v : v; };
       const auto scalar_select = [](bool m, std::int32_t a, std::int32_t b) { return m ? a : b; };
       const std::int32_t v = level_of<std::int32_t>(dc[x], dc[x - 1], dc[x + 1], du[x], dd[x], bc[x + 1] - bc[x - 1],
-                                                    bd[x] - bu[x], plan.high_sq, plan.low_sq, scalar_abs, scalar_select);
+                                                    bd[x] - bu[x], plan.high_sq, plan.low_sq, plan.boost_floor_sq, scalar_abs,
+                                                    scalar_select);
       level[x] = static_cast<std::uint8_t>(v & 3), crossing[x] = static_cast<std::uint8_t>(v >> 2);
       grad_x[x] = static_cast<std::int16_t>(bc[x + 1] - bc[x - 1]), grad_y[x] = static_cast<std::int16_t>(bd[x] - bu[x]);
     }

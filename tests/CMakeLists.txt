@@ -12,6 +12,7 @@ add_executable(thinobs_tests
   test_eval.cpp
   test_sgbm.cpp
   test_ref_edges.cpp
+  test_image_noise.cpp
   test_ref_distance.cpp
   test_ref_search.cpp
   test_motion_prior.cpp

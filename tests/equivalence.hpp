@@ -78,6 +78,12 @@ inline EdgeParams with_thresholds(double high, double low) {
   return p;
 }
 
+// The flank boost's noise floor (EdgeParams::boost_floor) set too.
+inline EdgeParams with_boost_floor(EdgeParams p, double floor) {
+  p.boost_floor = floor;
+  return p;
+}
+
 // Requests from the target's own edges, moved and turned a little, along rows
 // (stereo: exactly, either way, and nearly) and at every angle (epipolar),
 // some partly off the image; then rows and lines far along them, where float

@@ -43,6 +43,19 @@ TEST_P(Equivalence, EdgesEqualTheReference) {
   EXPECT_GT(total, 100000);
 }
 
+TEST_P(Equivalence, EdgesUnderABoostFloorEqualTheReference) {
+  int fewer = 0;
+  for (const cv::Mat1b& img : test_images()) {
+    EdgeMap a, b, unfloored;
+    ref_->edges(img, edge_plan(with_boost_floor(with_thresholds(4, 2), 1.5)), a);
+    tested_->edges(img, edge_plan(with_boost_floor(with_thresholds(4, 2), 1.5)), b);
+    expect_equal_maps(a, b, size_of(img) + " boost floor 1.5");
+    ref_->edges(img, edge_plan(with_thresholds(4, 2)), unfloored);
+    fewer += a.edges.size() < unfloored.edges.size();
+  }
+  EXPECT_GT(fewer, 0) << "the floor kept some crossing from its boost";
+}
+
 TEST_P(Equivalence, ReusedBuffersGiveTheSameEdgesWhenTheSizeChanges) {
   for (const cv::Mat1b& img : {random_image(640, 480, 7), random_image(31, 9, 8), random_image(640, 480, 9)}) {
     EdgeMap a, b;

@@ -114,7 +114,8 @@ TEST(OpenCl, TheKernelsShapedForAGpuOrANarrowerCpuEqualTheReferenceToo) {
     const std::string shape_name = shape == opencl::KernelShape::gpu ? " gpu shape" : " narrow cpu shape";
     const auto cl = make_opencl_backend("", shape);
     for (const cv::Mat1b& img : test_images())
-      for (const EdgeParams& p : {EdgeParams{}, with_thresholds(2, 1), with_thresholds(30, 6)}) {
+      for (const EdgeParams& p :
+           {EdgeParams{}, with_thresholds(2, 1), with_thresholds(30, 6), with_boost_floor(with_thresholds(4, 2), 1.0)}) {
         EdgeMap a, b;
         ref->edges(img, edge_plan(p), a);
         cl->edges(img, edge_plan(p), b);

@@ -128,7 +128,8 @@ class OpenClBackend final : public Backend {
     run_2d(classify_, W, H, b0_(), b1_(), W, H, plan.high_sq, plan.low_sq, level_.at_least(c, pixels),
            map.mask.at_least(c, pixels), crossings_.at_least(c, pixels), status_.at_least(c, sizeof(EdgeStatus)));
     if (plan.line_boost)
-      run_2d(boost_lines_, W, H, b0_(), crossings_(), W, H, plan.high_sq, plan.low_sq, level_(), map.mask());
+      run_2d(boost_lines_, W, H, b0_(), crossings_(), W, H, plan.high_sq, plan.low_sq, plan.boost_floor_sq, level_(),
+             map.mask());
     hysteresis_round(W, H, map, 0);
     list_edges(W, H, map);
   }

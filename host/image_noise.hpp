@@ -1,0 +1,25 @@
+#pragma once
+// The sensor noise of a frame, and the gradient magnitude that noise alone
+// reaches: the floor under the edge thresholds. Without it the threshold
+// controller, short of its edge target on a bare wall or in a dim scene,
+// lowers the threshold into the noise, and noise crossings, matched at
+// random in the other view, become "obstacles".
+#include <opencv2/core.hpp>
+
+#include "host/stages.hpp"
+
+namespace thinobs {
+
+// Standard deviation of the image's noise [grey levels], from the response
+// to the 3x3 mask [1 -2 1; -2 4 -2; 1 -2 1] (zero on any plane, so on
+// smooth shading; 6 sigma on white noise). A low quantile of its magnitude,
+// not the mean, so that the texture and edges of the image count little.
+// `scratch` is reused from frame to frame.
+double image_noise_sigma(const cv::Mat1b& image, std::vector<float>& scratch);
+
+// Standard deviation of one gradient component [grey levels / px] of the
+// edges stage (the central difference of the finer blur, plan.taps0) on
+// white noise of `image_sigma`.
+double gradient_noise_sigma(double image_sigma, const EdgePlan& plan);
+
+}  // namespace thinobs
