@@ -316,7 +316,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   // 1. Edges of both views (same thresholds), and the distance field of the left ones.
   auto t0 = std::chrono::steady_clock::now();
   // The flank boost's floor from this frame's noise (both views alike: one kind of camera).
-  const double gradient_noise = gradient_noise_per_grey_ * image_noise_sigma(frame.left, noise_scratch_);
+  const double gradient_noise = gradient_noise_per_grey_ * image_noise_sigma(frame.left, noise_histogram_);
   const auto plan_now = [&] {
     EdgeParams p = threshold_.params();
     p.boost_floor = p.noise_floor_sigmas * gradient_noise;

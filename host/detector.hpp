@@ -192,7 +192,7 @@ class Detector {
   // reads only their lists, and the backend searches and transforms its own copies.
   bool pixels_on_device_;
   EdgeThreshold threshold_;
-  std::vector<float> noise_scratch_;
+  std::vector<int> noise_histogram_;
   double gradient_noise_per_grey_;  // gradient noise sigma per grey level of image noise (the blur's alone)
   int alarm_edges_;                 // labels.alarm_edges at this image size
   std::optional<SonarAlarm> sonar_;

@@ -6,23 +6,29 @@
 
 namespace thinobs {
 
-double image_noise_sigma(const cv::Mat1b& image, std::vector<float>& scratch) {
+double image_noise_sigma(const cv::Mat1b& image, std::vector<int>& histogram) {
   const int W = image.cols, H = image.rows;
   if (W < 3 || H < 3) return 0;
-  scratch.clear();
+  // |r| is an integer up to 16 * 255: a histogram gives its quantile without a sort.
+  histogram.assign(16 * 255 + 1, 0);
+  long count = 0;
   // Every other pixel of every other row: enough for a quantile, a quarter of the work.
   for (int y = 1; y + 1 < H; y += 2) {
     const std::uint8_t *a = image.ptr<std::uint8_t>(y - 1), *b = image.ptr<std::uint8_t>(y), *c = image.ptr<std::uint8_t>(y + 1);
     for (int x = 1; x + 1 < W; x += 2) {
       const int r = (a[x - 1] - 2 * a[x] + a[x + 1]) - 2 * (b[x - 1] - 2 * b[x] + b[x + 1]) + (c[x - 1] - 2 * c[x] + c[x + 1]);
-      scratch.push_back(static_cast<float>(std::abs(r)));
+      ++histogram[static_cast<std::size_t>(std::abs(r))];
     }
+    count += (W - 1) / 2;
   }
-  // The quarter quantile of |r|, r ~ N(0, (6 sigma)^2): 0.3186 of its sigma (the normal's 62.5 % point).
+  // The quarter quantile of |r| (the value at rank floor(0.25 (n - 1))), r ~
+  // N(0, (6 sigma)^2): 0.3186 of its sigma (the normal's 62.5 % point).
   constexpr double kQuantile = 0.25, kQuantileOverSigma = 0.31864;
-  const auto k = scratch.begin() + static_cast<std::ptrdiff_t>(kQuantile * (scratch.size() - 1));
-  std::nth_element(scratch.begin(), k, scratch.end());
-  return *k / (6.0 * kQuantileOverSigma);
+  const long rank = static_cast<long>(kQuantile * static_cast<double>(count - 1));
+  long below = 0;
+  std::size_t value = 0;
+  while (below + histogram[value] <= rank) below += histogram[value++];
+  return static_cast<double>(value) / (6.0 * kQuantileOverSigma);
 }
 
 double gradient_noise_sigma(double image_sigma, const EdgePlan& plan) {

@@ -14,8 +14,8 @@ namespace thinobs {
 // to the 3x3 mask [1 -2 1; -2 4 -2; 1 -2 1] (zero on any plane, so on
 // smooth shading; 6 sigma on white noise). A low quantile of its magnitude,
 // not the mean, so that the texture and edges of the image count little.
-// `scratch` is reused from frame to frame.
-double image_noise_sigma(const cv::Mat1b& image, std::vector<float>& scratch);
+// `histogram` is reused from frame to frame.
+double image_noise_sigma(const cv::Mat1b& image, std::vector<int>& histogram);
 
 // Standard deviation of one gradient component [grey levels / px] of the
 // edges stage (the central difference of the finer blur, plan.taps0) on

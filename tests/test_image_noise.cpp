@@ -27,7 +27,7 @@ cv::Mat1b noisy_wall(int w, int h, double sigma, unsigned seed) {
 }  // namespace
 
 TEST(ImageNoise, EstimatesTheSensorNoiseOfAShadedTexturedWall) {
-  std::vector<float> scratch;
+  std::vector<int> scratch;
   for (const double sigma : {1.0, 2.5, 6.0}) {
     const double seen = image_noise_sigma(noisy_wall(320, 240, sigma, 3), scratch);
     EXPECT_NEAR(seen, sigma, 0.15 * sigma + 0.2) << "noise " << sigma;
@@ -71,7 +71,7 @@ TEST(ImageNoise, NoiseCrossingsAreNotBoostedAboveTheFloorWhileAWireStill) {
   p.low_threshold = p.high_threshold / 2;
   EdgeMap bare, floored, wire;
   ref::edges(wall, edge_plan(p), bare);
-  std::vector<float> scratch;
+  std::vector<int> scratch;
   p.boost_floor = p.noise_floor_sigmas * gradient_noise_sigma(image_noise_sigma(wall, scratch), edge_plan(p));
   ref::edges(wall, edge_plan(p), floored);
   ref::edges(wired, edge_plan(p), wire);
