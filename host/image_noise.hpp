@@ -1,10 +1,11 @@
 #pragma once
-// The sensor noise of a frame, and the gradient magnitude that noise alone
-// reaches: the floor under the edge thresholds. Without it the threshold
-// controller, short of its edge target on a bare wall or in a dim scene,
-// lowers the threshold into the noise, and noise crossings, matched at
-// random in the other view, become "obstacles".
+// The sensor noise of a frame, and the gradient that noise alone reaches:
+// the floor under the thin-structure boost (EdgeParams::boost_floor). Noise
+// has crossings with an opposite one close by everywhere; without the floor,
+// at the low thresholds of a bare wall or a dim scene, the boost raised them
+// into edges, matched at random in the other view.
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "host/stages.hpp"
 

@@ -75,7 +75,8 @@ TEST(Detector, AHorizontalCableIsAlarmedAllTheWayIn) {
   // A 5 mm cable across the path near the camera's height: its edges lie
   // along the rows. Searched on the rows beside too, each crossing was
   // extrapolated along the edge to far-apart places: no stereo measurement,
-  // and the alarm came in 79 % of the frames with the cable inside S.
+  // and (at 12,000 edges) the alarm came in 79 % of the frames with the
+  // cable inside S.
   synth::SynthOptions o;
   o.scene = "cable";
   o.seed = 8;
