@@ -97,10 +97,9 @@ struct DetectorConfig {
   // ... and twice, four times as far, up to this many frames, for the edges
   // whose flow across themselves at the shorter baseline is under
   // temporal_min_flow px per 1/m of inverse depth (near the focus of
-  // expansion; a horizontal cable near the camera's height). Off by default
-  // (docs/DETECTOR.md: with 16 frames the standard set's depths improved and
-  // the validation set's false alarms grew).
-  int temporal_long_frames = 4;
+  // expansion; a horizontal cable near the camera's height): 8, one longer
+  // baseline (docs/DETECTOR.md step 5).
+  int temporal_long_frames = 8;
   double temporal_min_flow = 4;
   // [1/m]: the depths the temporal search looks over for a new edge (20 m to
   // 0.25 m); a stereo edge with a depth follows it as near as max_rho.

@@ -239,7 +239,7 @@ TEST(OpenCl, MapsWithTheirPixelsOnTheDeviceGiveWhatFullMapsGive) {
 TEST(OpenCl, TheDetectorUploadsNoMapItsBackendMade) {
   // Every map the detector searches or transforms was made by its backend
   // and still on the device: the right view, and the earlier frame the
-  // temporal search looks back to (4 frames in stereo, 10 in mono). Seen in
+  // temporal search looks back to (up to 8 frames in stereo, 10 in mono). Seen in
   // the profile: no command wrote an edge map.
   const Sequence seq = Sequence::open(generated("cable", 30));
   const MotionPriorSource priors(seq.geometry().T_B_C, seq.odometry(), seq.imu(),

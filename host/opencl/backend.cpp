@@ -428,8 +428,9 @@ class OpenClBackend final : public Backend {
   Buffer grey_, rows_[2], b0_, b1_, level_, mask_scratch_, dirty_[2], status_, row_edges_, row_strong_, edge_scratch_,
       col_sq_, col_row_, col_edge_, squared_, nearest_, requests_, results_, listed_, crossings_;
   // Enough for the detector's maps: the last frames' left views as far back
-  // as the temporal search looks (11 in mono, 10 frames back), the right view.
-  std::array<DeviceMap, 12> resident_;
+  // as the temporal search looks, and their right views, which make room
+  // only by age (stereo, 8 frames back: 18; mono, 10 back: 11).
+  std::array<DeviceMap, 20> resident_;
   DeviceMap uploaded_;
   bool pixels_on_device_ = false;  // the maps made leave their mask and index on the device
   EdgeMap host_pixels_;            // an upload's pixels made from its list
