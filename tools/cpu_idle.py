@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How busy the cores were during a bench run, and what ran beside an idle core.
 
-The numbers of docs/OPENCL.md "Measured", stop 26:
+The idle-core share of docs/OPENCL.md "Measured":
 
     perf record -a -e cpu-clock -F 2000 -o run.data build/bench/thinobs_bench \
         --benchmark_filter='Detector/opencl/w:640/h:480/mono:0' --benchmark_min_time=3

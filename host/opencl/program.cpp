@@ -27,7 +27,7 @@ void choose_launch_shapes(Program& p, bool cpu, bool narrow) {
   // at most OpenCL C's 16: a work-item's fixed costs (a row's borders, a
   // strip's ring, PoCL's loop over work-items) then spread over more pixels.
   // On an 8-lane AVX2 device 16 pixels took blur_strips 4.8 -> 2.8 ms and
-  // distance_rows 2.1 -> 1.3 a frame at 640x480 (docs/OPENCL.md).
+  // distance_rows 2.1 -> 1.3 a frame at 640x480.
   p.pixels_per_item = 1;
   while (cpu && p.pixels_per_item < 16 && p.pixels_per_item <= d.native_int_width) p.pixels_per_item *= 2;
   if (narrow) p.pixels_per_item = std::max(2, p.pixels_per_item / 2);
@@ -61,7 +61,7 @@ std::unique_ptr<Program> build(const DeviceInfo& device, KernelShape shape) {
   choose_launch_shapes(*p, cpu, shape == KernelShape::cpu_narrow);
   // A CPU: a work-item a tile, its stack of TILE_W * TILE_H ushorts (32 KB)
   // private memory. Large tiles: fewer borders to scan and fewer passes for a
-  // chain to cross them (64x32 took 1.3 ms a frame at 640x480, docs/OPENCL.md).
+  // chain to cross them (64x32 took 1.3 ms a frame at 640x480).
   if (cpu) {
     p->tile_w = 256, p->tile_h = 64;
     p->options = options_for(*p);
