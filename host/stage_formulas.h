@@ -141,6 +141,32 @@ THINOBS_GENERIC static inline void summary_add(Real* n, Real* mean, Real* m2, Re
 }
 
 #ifdef __cplusplus
+/* The flank walk itself, for the host's backends (kernels/edges.cl's
+ * boost_lines takes the same steps): is (x, y), a crossing in a W x H image,
+ * a thin structure's flank? crossing(u, v) tells whether (u, v) holds a
+ * crossing, gradient(u, v, &gx, &gy) gives its gradient. */
+template <class Crossing, class Gradient>
+inline bool line_flank(int x, int y, int W, int H, Crossing crossing, Gradient gradient) {
+  int gx = 0, gy = 0;
+  gradient(x, y, &gx, &gy);
+  float nx = 0, ny = 0;
+  line_direction(gx, gy, &nx, &ny);
+  for (const int side : {1, -1}) {
+    int last_x = x, last_y = y;
+    for (int d = 1; d <= THINOBS_LINE_REACH; ++d) {
+      const int qx = x + line_offset(side * d, nx), qy = y + line_offset(side * d, ny);
+      if (qx < 0 || qy < 0 || qx >= W || qy >= H) break;
+      if (qx == last_x && qy == last_y) continue;
+      last_x = qx, last_y = qy;
+      if (!crossing(qx, qy)) continue;
+      int qgx = 0, qgy = 0;
+      gradient(qx, qy, &qgx, &qgy);
+      if (line_partners(gx, gy, qgx, qgy)) return true;
+      break;  // the first crossing met decides this side
+    }
+  }
+  return false;
+}
 }  // namespace thinobs::formulas
 #endif
 #ifndef __cplusplus

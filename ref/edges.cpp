@@ -61,21 +61,9 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) {
   // A thin structure's flank: the first crossing along its gradient line,
   // either way, is its other flank (host/stage_formulas.h).
   const auto flank = [&](int x, int y) {
-    float nx = 0, ny = 0;
-    formulas::line_direction(gx(y, x), gy(y, x), &nx, &ny);
-    for (const int side : {1, -1}) {
-      int last_x = x, last_y = y;
-      for (int d = 1; d <= THINOBS_LINE_REACH; ++d) {
-        const int qx = x + formulas::line_offset(side * d, nx), qy = y + formulas::line_offset(side * d, ny);
-        if (qx < 0 || qy < 0 || qx >= W || qy >= H) break;
-        if (qx == last_x && qy == last_y) continue;
-        last_x = qx, last_y = qy;
-        if (!crossing(qy, qx)) continue;
-        if (formulas::line_partners(gx(y, x), gy(y, x), gx(qy, qx), gy(qy, qx))) return true;
-        break;  // the first crossing met decides this side
-      }
-    }
-    return false;
+    return formulas::line_flank(
+        x, y, W, H, [&](int u, int v) { return crossing(v, u) != 0; },
+        [&](int u, int v, int* g_x, int* g_y) { *g_x = gx(v, u), *g_y = gy(v, u); });
   };
   // 0 = nothing, 1 = weak candidate, 2 = strong.
   cv::Mat1b level(H, W, uchar(0));

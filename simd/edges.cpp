@@ -82,33 +82,14 @@ V level_of(V d, V left, V right, V up, V down, V gx, V gy, V high, V low, V boos
   return select(crossing, V(4) + level + raisable, zero);
 }
 
-// ref::edges' flank test (host/stage_formulas.h) at crossing (x, y): the
-// blur's rows are padded by one column each side, `crossing` is the image's.
+// The flank test (host/stage_formulas.h) at crossing (x, y) over the
+// image's crossing marks and the gradients kept beside them.
 bool line_flank(int x, int y, int W, int H, const std::uint8_t* crossing, const std::int16_t* grad_x,
                 const std::int16_t* grad_y) {
-  const auto gradient = [&](int u, int v, int& gx, int& gy) {
-    const std::size_t i = static_cast<std::size_t>(v) * W + u;
-    gx = grad_x[i], gy = grad_y[i];
-  };
-  int gx = 0, gy = 0;
-  gradient(x, y, gx, gy);
-  float nx = 0, ny = 0;
-  formulas::line_direction(gx, gy, &nx, &ny);
-  for (const int side : {1, -1}) {
-    int last_x = x, last_y = y;
-    for (int d = 1; d <= THINOBS_LINE_REACH; ++d) {
-      const int qx = x + formulas::line_offset(side * d, nx), qy = y + formulas::line_offset(side * d, ny);
-      if (qx < 0 || qy < 0 || qx >= W || qy >= H) break;
-      if (qx == last_x && qy == last_y) continue;
-      last_x = qx, last_y = qy;
-      if (!crossing[static_cast<std::size_t>(qy) * W + qx]) continue;
-      int qgx = 0, qgy = 0;
-      gradient(qx, qy, qgx, qgy);
-      if (formulas::line_partners(gx, gy, qgx, qgy)) return true;
-      break;
-    }
-  }
-  return false;
+  const auto at = [W](int u, int v) { return static_cast<std::size_t>(v) * W + u; };
+  return formulas::line_flank(
+      x, y, W, H, [&](int u, int v) { return crossing[at(u, v)] != 0; },
+      [&](int u, int v, int* gx, int* gy) { *gx = grad_x[at(u, v)], *gy = grad_y[at(u, v)]; });
 }
 
 }  // namespace
