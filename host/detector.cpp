@@ -55,9 +55,8 @@ Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geomet
   if (sonar_ring) sonar_.emplace(*sonar_ring, config_.volume, geometry_.T_B_C.inverse());
 }
 
-void Detector::stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right_image, const EdgeMap& right_map,
+void Detector::stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right_image, const EdgeMap& right,
                              std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state) {
-  const EdgeMap& right = right_map;
   const double bf = geometry_.disparity_scale();
   const double max_disparity = this->max_disparity();
   requests_.resize(edges.size());
@@ -85,7 +84,7 @@ void Detector::stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right
   // A shallow edge's neighbouring rows hold the same edge shifted along
   // them, placed on its own row by an extrapolation its slope makes long:
   // on a horizontal cable they made candidates at several places, and no
-  // measurement (the demo's cable: hit rate 0.59 without them, 0.06 with).
+  // measurement (the demo's cable at 12,000 edges: hit rate 0.75 without them, 0.06 with).
   SearchParams params = config_.search;
   params.max_listed = config_.stereo_max_listed;
   const std::size_t K = static_cast<std::size_t>(params.max_listed);

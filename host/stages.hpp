@@ -139,7 +139,6 @@ struct SearchParams {
   int max_listed = 0;
 };
 
-
 // A segment of the other view to look for the query edge on:
 // points p(t) = origin + t * direction, t in [t_min, t_max], sampled at unit
 // steps; the edge pixels it passes are the candidates.

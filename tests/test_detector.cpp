@@ -33,6 +33,18 @@ fs::path pole_sequence() {
   return test::generated(o, "pole_12mm_dark_320x240_14");
 }
 
+// A dark cable across the path at 320x240.
+synth::SynthOptions dark_cable(unsigned seed, double speed, double thickness_mm) {
+  synth::SynthOptions o;
+  o.scene = "cable";
+  o.seed = seed;
+  o.width = 320, o.height = 240;
+  o.variant.speed = speed;
+  o.variant.thickness_mm = thickness_mm;
+  o.variant.contrast = synth::Contrast::dark;
+  return o;
+}
+
 }  // namespace
 
 TEST(Detector, PoleGetsAccurateDepthsAndAnAlarmBeforeItIsReached) {
@@ -77,14 +89,7 @@ TEST(Detector, AHorizontalCableIsAlarmedAllTheWayIn) {
   // extrapolated along the edge to far-apart places: no stereo measurement,
   // and (at 12,000 edges) the alarm came in 79 % of the frames with the
   // cable inside S.
-  synth::SynthOptions o;
-  o.scene = "cable";
-  o.seed = 8;
-  o.width = 320, o.height = 240;
-  o.variant.speed = 0.5;
-  o.variant.thickness_mm = 5;
-  o.variant.contrast = synth::Contrast::dark;
-  const fs::path seq_dir = test::generated(o, "cable_5mm_dark_320x240_8");
+  const fs::path seq_dir = test::generated(dark_cable(8, 0.5, 5), "cable_5mm_dark_320x240_8");
   const fs::path out = test::scratch("det_cable_run");
   cli::run_detector(Sequence::open(seq_dir), out, {});
   const auto j = eval::to_json(eval::evaluate_run(seq_dir, out));
@@ -300,14 +305,8 @@ TEST(Detector, ARobotStandingStillSeesNoPhantom) {
 
 TEST(Detector, AnObstacleStaysAlarmedWhileTheRobotStandsBeforeIt) {
   // A cable 12 cm above the camera; the robot stops 0.5-0.7 m before it and stands for 1.5 s.
-  synth::SynthOptions o;
-  o.scene = "cable";
-  o.seed = 5;
-  o.width = 320, o.height = 240;
+  synth::SynthOptions o = dark_cable(5, 0.4, 6);
   o.frames = 130;
-  o.variant.speed = 0.4;
-  o.variant.thickness_mm = 6;
-  o.variant.contrast = synth::Contrast::dark;
   o.variant.height_offset_m = 0.12;
   o.variant.events = {{synth::MotionEvent::Kind::stop, 4.5, 10.0, 0, 0.5}};
   const Sequence seq = Sequence::open(test::generated(o, "cable_stand_320x240_5"));
