@@ -219,6 +219,12 @@ void Detector::temporal_update(std::vector<Baseline>& baselines, std::vector<Det
     }
   }
   // A search a baseline, of its edges' requests only.
+  SearchParams params = config_.search;
+  params.max_listed = std::max(0, config_.mode == Mode::mono ? config_.mono_temporal_max_listed : config_.temporal_max_listed);
+  const std::size_t K = static_cast<std::size_t>(params.max_listed);
+  baseline_listed_.resize(baselines.size());
+  temporal_listed_.assign(edges.size(), nullptr);
+  results_.resize(edges.size());
   for (int b = 0; b <= last; ++b) {
     std::vector<int>& which = baseline_edges_;
     which.clear();
@@ -227,9 +233,12 @@ void Detector::temporal_update(std::vector<Baseline>& baselines, std::vector<Det
     if (which.empty()) continue;
     baseline_requests_.resize(which.size());
     for (std::size_t k = 0; k < which.size(); ++k) baseline_requests_[k] = requests_[which[k]];
-    backend_->search(earlier_map(*baselines[b].earlier), baseline_requests_, config_.search, baseline_results_);
-    results_.resize(edges.size());
-    for (std::size_t k = 0; k < which.size(); ++k) results_[which[k]] = baseline_results_[k];
+    backend_->search(earlier_map(*baselines[b].earlier), baseline_requests_, params, baseline_results_,
+                     K ? &baseline_listed_[b] : nullptr);
+    for (std::size_t k = 0; k < which.size(); ++k) {
+      results_[which[k]] = baseline_results_[k];
+      if (K) temporal_listed_[which[k]] = baseline_listed_[b].data() + k * K;
+    }
   }
   const double quantisation = config_.temporal_sigma_px * config_.temporal_sigma_px;
 #pragma omp parallel for schedule(static) if (glue_threads_)
@@ -238,6 +247,11 @@ void Detector::temporal_update(std::vector<Baseline>& baselines, std::vector<Det
     if (s.baseline < 0) continue;
     const SearchResult& r = results_[i];
     if (r.count == 0) continue;
+    // Candidates at several places (a repeated texture along the segment) or
+    // more than listed: no measurement. Their mean lies between them.
+    if (K && r.count > 1 &&
+        (static_cast<std::size_t>(r.count) > K || stereo_places(temporal_listed_[i], r.count, config_.stereo_match).places > 1))
+      continue;
     // Position along the segment -> inverse depth. With X = a + rho b,
     // t(rho) = (P + rho Q) / (a_z + rho b_z): a ratio of linear terms, solved in closed form.
     const double ox = g.cx - s.p0.x(), oy = g.cy - s.p0.y();

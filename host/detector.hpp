@@ -78,6 +78,11 @@ struct DetectorConfig {
   double mono_translation_sigma = 0.002;
   int mono_temporal_frames = 10;         // mono: the temporal search looks this many frames back
   int mono_temporal_long_frames = 10;    // mono: temporal_long_frames
+  // Mono: temporal_max_listed. Its depths come from that search alone, and a
+  // striped floor seen 10 frames back matched at several places: their mean,
+  // a third of the true depth, became obstacles that stayed while the robot
+  // stood or backed up (val: false alarms 8.0 % -> 0.4 %; docs/DETECTOR.md).
+  int mono_temporal_max_listed = 16;
   // Mono: labels.depth_sigma_th in mono [m]. One camera's depths err more
   // (obstacle median error 16 px against stereo's 1.3), so it asks for more
   // certainty (RESULTS.md: at 0.11 m, false alarms 14 -> 20 %).
@@ -101,6 +106,13 @@ struct DetectorConfig {
   // baseline (docs/DETECTOR.md step 5).
   int temporal_long_frames = 8;
   double temporal_min_flow = 4;
+  // > 0: the temporal candidates are listed, up to this many; at several
+  // places (stereo_places: a repeated texture along the segment) they
+  // measure nothing, as in the stereo search, and more than listed are
+  // ambiguous. 0: their mean and spread are the measurement. Stereo keeps 0:
+  // its new edges come from the right view, and listing measured even
+  // (std completeness at 1 px 0.617 -> 0.622, val 0.339 -> 0.334).
+  int temporal_max_listed = 0;
   // [1/m]: the depths the temporal search looks over for a new edge (20 m to
   // 0.25 m); a stereo edge with a depth follows it as near as max_rho.
   double min_rho = 0.05, max_rho = 4.0;
@@ -256,6 +268,8 @@ class Detector {
   std::vector<int> baseline_edges_;
   std::vector<SearchRequest> baseline_requests_;
   std::vector<SearchResult> baseline_results_;
+  std::vector<std::vector<float>> baseline_listed_;  // a baseline's listed candidates, its edges in its search's order
+  std::vector<const float*> temporal_listed_;        // each edge's, in its baseline's list
   struct Moved {                               // an old edge propagated: the new edge it lands on (-1: none)
     int onto = -1;
     int pixel = -1;                            // the pixel it lands in (y W + x; -1: off the image)

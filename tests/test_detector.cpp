@@ -45,6 +45,20 @@ synth::SynthOptions dark_cable(unsigned seed, double speed, double thickness_mm)
   return o;
 }
 
+// A corridor papered with real photographs (tiled: a repeated texture),
+// nothing in the volume but its walls, the robot's stops, turns and reversing given.
+synth::SynthOptions photo_corridor(int width, int height, std::vector<synth::MotionEvent> events) {
+  synth::SynthOptions o;
+  o.scene = "corridor";
+  o.seed = 211;
+  o.width = width, o.height = height;
+  o.variant.speed = 0.5;
+  o.variant.photos = {(test::data_dir() / "middlebury-aloe" / "aloeL.jpg").string(),
+                      (test::data_dir() / "euroc-v1-01-excerpt/mav0/cam0/data/1403715273262142976.png").string()};
+  o.variant.events = std::move(events);
+  return o;
+}
+
 }  // namespace
 
 TEST(Detector, PoleGetsAccurateDepthsAndAnAlarmBeforeItIsReached) {
@@ -278,20 +292,12 @@ TEST(Detector, RefusesWhatItCannotDo) {
 }
 
 TEST(Detector, ARobotStandingStillSeesNoPhantom) {
-  // A corridor papered with real photographs (tiled: a repeated texture),
-  // the robot standing still for 3 s. The same scene frame after frame: a
+  // The photographed corridor, the robot standing still for 3 s. The same scene frame after frame: a
   // wrong stereo match of an edge that flickers between neighbouring pixels
   // is not refuted by any motion, and repeated it becomes certain. Before a
   // still camera's edges kept the depths of the old ones beside them, this
   // run raised the vision alarm in 5 frames of the stop.
-  synth::SynthOptions o;
-  o.scene = "corridor";
-  o.seed = 211;
-  o.width = 320, o.height = 240;
-  o.variant.speed = 0.5;
-  o.variant.photos = {(test::data_dir() / "middlebury-aloe" / "aloeL.jpg").string(),
-                      (test::data_dir() / "euroc-v1-01-excerpt/mav0/cam0/data/1403715273262142976.png").string()};
-  o.variant.events = {{synth::MotionEvent::Kind::stop, 1.0, 4.0, 0, 0.5}};
+  synth::SynthOptions o = photo_corridor(320, 240, {{synth::MotionEvent::Kind::stop, 1.0, 4.0, 0, 0.5}});
   o.imaging.gamma = 2.2, o.imaging.vignetting = 0.3;
   const Sequence seq = Sequence::open(test::generated(o, "corridor_photos_stop_320x240_211"));
   const fs::path out = test::scratch("det_still");
@@ -301,6 +307,29 @@ TEST(Detector, ARobotStandingStillSeesNoPhantom) {
   int vision = 0;
   for (const ResultFrame& f : frames) vision += f.vision_alarm;
   EXPECT_EQ(vision, 0) << "nothing is in the volume in this corridor";
+}
+
+TEST(Detector, MonoSeesNoPhantomWhileTheRobotTurnsOnTheSpotAndBacksUp) {
+  // The photographed corridor; the robot turns 35 degrees on the spot, then backs up. Mono's depths come from the temporal search alone:
+  // with its candidates' mean as the measurement where they lay at several
+  // places (mono.temporal_max_listed: 0), this run raised the vision alarm in
+  // 3 frames of the turn with nothing in the volume.
+  const synth::SynthOptions o = photo_corridor(
+      640, 480, {{synth::MotionEvent::Kind::turn, 1.0, 3.0, 35, 0.5}, {synth::MotionEvent::Kind::reverse, 4.5, 2.0, 0, 0.5}});
+  const Sequence seq = Sequence::open(test::generated(o, "corridor_photos_turn_reverse_640x480_211"));
+  const fs::path out = test::scratch("det_mono_turn_reverse");
+  cli::RunOptions mono;
+  mono.config.mode = Mode::mono;
+  cli::run_detector(seq, out, mono);
+  const auto frames = csv::read_result_frames(out / "frames.csv", stderr_reporter());
+  ASSERT_EQ(frames.size(), seq.gt_frames().size());
+  int empty = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (seq.gt_frames()[i].anything_in_volume) continue;  // the walls at the turn and the corridor's end
+    ++empty;
+    EXPECT_FALSE(frames[i].vision_alarm) << "frame " << i << ": " << frames[i].n_obstacle_edges << " obstacle edges";
+  }
+  EXPECT_GT(empty, 100);
 }
 
 TEST(Detector, AnObstacleStaysAlarmedWhileTheRobotStandsBeforeIt) {
