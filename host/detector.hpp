@@ -79,9 +79,9 @@ struct DetectorConfig {
   int mono_temporal_frames = 10;         // mono: the temporal search looks this many frames back
   int mono_temporal_long_frames = 10;    // mono: temporal_long_frames
   // Mono: temporal_max_listed. Its depths come from that search alone, and a
-  // striped floor seen 10 frames back matched at several places: their mean,
-  // a third of the true depth, became obstacles that stayed while the robot
-  // stood or backed up (val: false alarms 8.0 % -> 0.4 %; docs/DETECTOR.md).
+  // striped floor seen 10 frames back matched at several places: their mean
+  // (floor edges 2 m ahead put at 0.5 m) became obstacles that stayed while
+  // the robot stood or backed up (val: false alarms 8.0 % -> 0.4 %; docs/DETECTOR.md).
   int mono_temporal_max_listed = 16;
   // Mono: labels.depth_sigma_th in mono [m]. One camera's depths err more
   // (obstacle median error 16 px against stereo's 1.3), so it asks for more
