@@ -82,55 +82,14 @@ V level_of(V d, V left, V right, V up, V down, V gx, V gy, V high, V low, V boos
   return select(crossing, V(4) + level + raisable, zero);
 }
 
-// The flank test (formulas::line_flank, host/stage_formulas.h) of row y's
-// crossings at xs[0, count), a lane group at a time: each side's walk to its
-// first crossing in lanes, with the scalar walk's float steps (a crossing
-// lies there at random: a branch a step mispredicted about every other
-// time); the partner test of the crossing met, in 64-bit products, one by
-// one. Raises `level` at each flank found.
-void raise_flanks(int y, const int* xs, int count, int W, int H, const EdgeWorkspace& ws, const EdgePlan& plan,
-                  std::uint8_t* level) {
-  const std::size_t row = static_cast<std::size_t>(y) * W;
-  const std::int16_t *grad_x = ws.grad_x.data(), *grad_y = ws.grad_y.data();
-  alignas(64) std::int32_t xl[kLanes], gxl[kLanes], gyl[kLanes], ids[kLanes], met[kLanes], flank[kLanes];
-  for (int k = 0; k < kLanes; ++k) ids[k] = k;
-  const Lanes lane_id = Lanes::load_aligned(ids), width(W), height(H), zero(0);
-  for (int g = 0; g < count; g += kLanes) {
-    const int lanes = std::min(kLanes, count - g);
-    for (int k = 0; k < kLanes; ++k) {
-      const int x = xs[g + std::min(k, lanes - 1)];
-      xl[k] = x, gxl[k] = grad_x[row + x], gyl[k] = grad_y[row + x], flank[k] = 0;
-    }
-    const Lanes X = Lanes::load_aligned(xl), Y(y), GX = Lanes::load_aligned(gxl), GY = Lanes::load_aligned(gyl);
-    const Lanes m2 = GX * GX + GY * GY;
-    const FloatLanes m = xsimd::sqrt(xsimd::batch_cast<float>(m2));  // formulas::line_direction
-    const FloatLanes nx = xsimd::batch_cast<float>(GX) / m, ny = xsimd::batch_cast<float>(GY) / m;
-    for (const int side : {1, -1}) {
-      // A lane walks until it meets a crossing or the border (a flank already found needs no other side).
-      auto active = lane_id < Lanes(lanes) && m2 > zero && Lanes::load_aligned(flank) == zero;
-      Lanes last_x = X, last_y = Y, met_at(-1);
-      for (int d = 1; d <= THINOBS_LINE_REACH && xsimd::any(active); ++d) {
-        const FloatLanes step(static_cast<float>(side * d)), half(0.5f);  // formulas::line_offset
-        const Lanes qx = X + xsimd::batch_cast<std::int32_t>(xsimd::floor(step * nx + half));
-        const Lanes qy = Y + xsimd::batch_cast<std::int32_t>(xsimd::floor(step * ny + half));
-        active = active && qx >= zero && qy >= zero && qx < width && qy < height;
-        const auto fresh = active && !(qx == last_x && qy == last_y);
-        last_x = xsimd::select(fresh, qx, last_x), last_y = xsimd::select(fresh, qy, last_y);
-        const Lanes at = xsimd::select(fresh, qy * width + qx, zero);
-        const auto crossing = fresh && gather_bytes(ws.crossing.data(), at) != zero;
-        met_at = xsimd::select(crossing, at, met_at);
-        active = active && !crossing;  // the first crossing met decides this side
-      }
-      met_at.store_aligned(met);
-      for (int k = 0; k < lanes; ++k)
-        if (met[k] >= 0 && formulas::line_partners(gxl[k], gyl[k], grad_x[met[k]], grad_y[met[k]])) flank[k] = 1;
-    }
-    for (int k = 0; k < lanes; ++k) {
-      if (!flank[k]) continue;
-      const std::int64_t boosted = (std::int64_t{gxl[k]} * gxl[k] + std::int64_t{gyl[k]} * gyl[k]) * THINOBS_LINE_BOOST_SQ;
-      level[xl[k]] = boosted >= plan.high_sq ? 2 : 1;
-    }
-  }
+// The flank test (host/stage_formulas.h) at crossing (x, y) over the
+// image's crossing marks and the gradients kept beside them.
+bool line_flank(int x, int y, int W, int H, const std::uint8_t* crossing, const std::int16_t* grad_x,
+                const std::int16_t* grad_y) {
+  const auto at = [W](int u, int v) { return static_cast<std::size_t>(v) * W + u; };
+  return formulas::line_flank(
+      x, y, W, H, [&](int u, int v) { return crossing[at(u, v)] != 0; },
+      [&](int u, int v, int* gx, int* gy) { *gx = grad_x[at(u, v)], *gy = grad_y[at(u, v)]; });
 }
 
 }  // namespace
@@ -145,16 +104,13 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
     const std::size_t n = static_cast<std::size_t>(W) * H;
     ws.rows0.assign(n, 0), ws.rows1.assign(n, 0);
     ws.blur0.assign(static_cast<std::size_t>(S) * H, 0), ws.dog.assign(static_cast<std::size_t>(S) * H, 0);
-    ws.level.assign(n, 0), ws.grad_x.assign(n, 0), ws.grad_y.assign(n, 0);
-    ws.crossing.assign(n + 3, 0);  // gather_bytes reads 4 bytes at the last pixel
-    ws.raisable.assign(threads, {});
+    ws.level.assign(n, 0), ws.crossing.assign(n, 0), ws.grad_x.assign(n, 0), ws.grad_y.assign(n, 0);
     ws.padded.assign(threads, {});
     ws.stack.assign(threads, {});
     ws.tap_rows.assign(threads, {});
   }
   for (auto& p : ws.padded) p.value.resize(static_cast<std::size_t>(W) + 2 * rmax);
   for (auto& t : ws.tap_rows) t.value.resize(plan.taps0.size() + plan.taps1.size());
-  for (auto& r : ws.raisable) r.value.reserve(static_cast<std::size_t>(W));
   if (W == 0 || H == 0) {
     out.mask.create(H, W), out.index.create(H, W), out.edges.clear(), out.strong = 0;
     return;
@@ -244,10 +200,15 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
   if (plan.line_boost) {
 #pragma omp parallel for schedule(dynamic, 16)
     for (int y = 0; y < H; ++y) {
-      std::vector<int>& xs = ws.raisable[omp_get_thread_num()].value;
-      xs.clear();
-      for_each_byte_equal(ws.crossing.data() + static_cast<std::size_t>(y) * W, W, 3, [&](int x) { xs.push_back(x); });
-      raise_flanks(y, xs.data(), static_cast<int>(xs.size()), W, H, ws, plan, ws.level.data() + static_cast<std::size_t>(y) * W);
+      std::uint8_t* level = ws.level.data() + static_cast<std::size_t>(y) * W;
+      const std::uint8_t* crossing = ws.crossing.data() + static_cast<std::size_t>(y) * W;
+      const std::size_t row = static_cast<std::size_t>(y) * W;
+      for_each_byte_equal(crossing, W, 3, [&](int x) {  // a crossing the boost could raise
+        if (!line_flank(x, y, W, H, ws.crossing.data(), ws.grad_x.data(), ws.grad_y.data())) return;
+        const std::int64_t gx = ws.grad_x[row + x], gy = ws.grad_y[row + x];
+        const std::int64_t boosted = (gx * gx + gy * gy) * THINOBS_LINE_BOOST_SQ;
+        level[x] = boosted >= plan.high_sq ? 2 : 1;
+      });
     }
   }
 

@@ -19,7 +19,6 @@ struct EdgeWorkspace {
   std::vector<std::uint8_t> crossing;
   std::vector<std::int16_t> grad_x, grad_y;  // the finer blur's gradient (the flank test's)
   PerThreadVector<std::vector<cv::Point>> stack;  // hysteresis, per row band: pixels still to grow from
-  PerThreadVector<std::vector<int>> raisable;     // per thread: one row's crossings the flank boost could raise
   PerThreadVector<std::vector<std::int32_t>> padded;  // per thread: one grey row with its border
   PerThreadVector<std::vector<const std::int32_t*>> tap_rows;  // per thread: the row-pass rows of one output row's taps
   std::vector<int> band_first;  // per row band (one per thread) the index of its first edge, and the total last

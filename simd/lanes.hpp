@@ -24,21 +24,6 @@ inline Lanes gather(const std::int32_t* base, const Lanes& offsets) {
 #endif
 }
 
-// The bytes base[offsets] (each lane's byte, zero-extended): a gather of
-// 4-byte words at byte offsets, so base needs 3 readable bytes past the last.
-inline Lanes gather_bytes(const std::uint8_t* base, const Lanes& offsets) {
-#if XSIMD_WITH_AVX512F
-  return Lanes(_mm512_i32gather_epi32(offsets, base, 1)) & Lanes(0xFF);
-#elif XSIMD_WITH_AVX2
-  return Lanes(_mm256_i32gather_epi32(reinterpret_cast<const int*>(base), offsets, 1)) & Lanes(0xFF);
-#else
-  alignas(64) std::int32_t at[kLanes], out[kLanes];
-  offsets.store_aligned(at);
-  for (int k = 0; k < kLanes; ++k) out[k] = base[at[k]];
-  return Lanes::load_aligned(out);
-#endif
-}
-
 using FloatLanes = xsimd::batch<float>;
 static_assert(FloatLanes::size == Lanes::size, "float and int32 lanes of one width");
 
