@@ -9,11 +9,8 @@
 #include <map>
 
 #include "host/detector.hpp"
-#include "host/edge_threshold.hpp"
 #include "host/gyro_bias.hpp"
-#include "host/image_noise.hpp"
 #include "host/opencl/backend.hpp"
-#include "simd/edges.hpp"
 #include "tools/baseline/sgbm.hpp"
 #include "tools/synth/render.hpp"
 #include "tools/synth/scenes.hpp"
@@ -190,43 +187,6 @@ BENCHMARK_CAPTURE(BM_Detector, opencl_profiled, std::string("opencl"), true)
     ->UseRealTime();
 
 }  // namespace
-
-// The edges stage alone (simd, one view), at the thresholds the detector's
-// controller settles on for the bench frames, with the thin-structure flank
-// test on (boost 1) or off (0): the image stage's share of a frame.
-void BM_EdgesStage(benchmark::State& state) {
-  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
-  const auto& frames = sequence(w, h);
-  const DetectorConfig config;
-  ThresholdControl control = config.threshold;
-  control.target_edges = static_cast<int>(std::lround(control.target_edges * (double(w) * h / (640.0 * 480.0))));
-  EdgeParams start = config.edges;
-  start.line_boost = static_cast<int>(state.range(2));
-  std::vector<int> histogram;
-  start.boost_floor = start.noise_floor_sigmas * gradient_noise_sigma(image_noise_sigma(frames[0].left, histogram), edge_plan(start));
-  EdgeThreshold threshold(start, control);
-  EdgeMap map;
-  simd::EdgeWorkspace ws;
-  for (int i = 0; i < 20; ++i) {  // settle as the detector's first frames would
-    simd::edges(frames[0].left, edge_plan(threshold.params()), map, ws);
-    threshold.update(static_cast<int>(map.edges.size()));
-  }
-  const EdgePlan plan = edge_plan(threshold.params());
-  std::size_t i = 0;
-  for (auto _ : state) {
-    simd::edges(frames[i++ % frames.size()].left, plan, map, ws);
-    benchmark::DoNotOptimize(map.edges.data());
-  }
-  state.counters["edges"] = static_cast<double>(map.edges.size());
-  state.counters["high"] = threshold.params().high_threshold;
-}
-BENCHMARK(BM_EdgesStage)
-    ->ArgNames({"w", "h", "boost"})
-    ->Args({640, 480, 1})
-    ->Args({640, 480, 0})
-    ->Args({1280, 720, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
 
 // One frame of the gyro-bias filter with gravity (host/gyro_bias.cpp), part
 // of the host's tracking time on a robot with odometry and an IMU (the
