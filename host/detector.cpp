@@ -56,7 +56,7 @@ Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geomet
 }
 
 void Detector::stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right_image, const EdgeMap& right,
-                             std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state) {
+                             std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state, FrameResult& r) {
   const double bf = geometry_.disparity_scale();
   const double max_disparity = this->max_disparity();
   requests_.resize(edges.size());
@@ -107,15 +107,22 @@ void Detector::stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right
     }
   }
   const double quantisation = config_.stereo_sigma_px * config_.stereo_sigma_px;
+  stereo_outcome_.resize(edges.size());
 #pragma omp parallel for schedule(dynamic, 256) if (glue_threads_)  // the choices cost unevenly; each edge its own
   for (int i = 0; i < n; ++i) {
     SearchResult s = results_[i];
+    stereo_outcome_[i].is_new = !(state[i].rho > 0);
+    StereoOutcome& outcome = stereo_outcome_[i].outcome;
+    outcome = StereoOutcome::no_candidate;
     if (s.count == 0) continue;
     // Candidates at one place (one, or the same edge on the band's rows) need
     // no choice. Of more candidates than listed, the unlisted were not
     // compared: ambiguous, no measurement.
     if (s.count > 1) {
-      if (static_cast<std::size_t>(s.count) > K) continue;
+      if (static_cast<std::size_t>(s.count) > K) {
+        outcome = StereoOutcome::over_listed;
+        continue;
+      }
       StereoChoice c = stereo_places(candidates_of_[i], s.count, config_.stereo_match);
       // At several places, a new edge's candidates (its whole row) are
       // compared by the views' grey levels, and so are a propagated edge's
@@ -123,14 +130,29 @@ void Detector::stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right
       if (c.places > 1 && (config_.stereo_match.compare_propagated || !(state[i].rho > 0)))
         c = choose_stereo_match(left_image, right_image, edges[i].x, edges[i].y, candidates_of_[i], s.count,
                                 config_.stereo_match);
-      if (c.count == 0 || c.places > 1) continue;  // nothing like the edge, or alike at several places: no measurement
+      // Nothing like the edge, or alike at several places: no measurement.
+      if (c.count == 0 || c.places > 1) {
+        outcome = c.count == 0 ? StereoOutcome::unlike : StereoOutcome::ambiguous;
+        continue;
+      }
       s.mean_t = static_cast<float>(c.mean), s.variance = static_cast<float>(c.variance);
     }
     // Ambiguous matches (several candidates) give a large variance: little weight.
     const double rho = s.mean_t / bf;
     const double var = (s.variance + quantisation) * aperture_factor(edges[i].gx, edges[i].gy, 1.0, 0.0, config_.stereo_min_aperture_cos) / (bf * bf);
     if (!(rho > 0)) continue;
+    outcome = StereoOutcome::measured;
     state[i] = state[i].rho > 0 ? fuse(state[i], rho, var) : InverseDepth{rho, var};
+  }
+  for (int i = 0; i < n; ++i) {
+    StereoOutcomes& counts = stereo_outcome_[i].is_new ? r.stereo_new : r.stereo_propagated;
+    switch (stereo_outcome_[i].outcome) {
+      case StereoOutcome::no_candidate: ++counts.no_candidate; break;
+      case StereoOutcome::over_listed: ++counts.over_listed; break;
+      case StereoOutcome::unlike: ++counts.unlike; break;
+      case StereoOutcome::ambiguous: ++counts.ambiguous; break;
+      case StereoOutcome::measured: ++counts.measured; break;
+    }
   }
 }
 
@@ -573,7 +595,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     backend_->finish_edges(right_edges_);
     r.ms.edges += ms_since(t0);
     t0 = std::chrono::steady_clock::now();
-    stereo_update(frame.left, frame.right, right_edges_, edges, state);
+    stereo_update(frame.left, frame.right, right_edges_, edges, state, r);
     r.ms.stereo = ms_since(t0);
   }
 #pragma omp parallel for schedule(static) if (glue_threads_)

@@ -147,6 +147,24 @@ struct StageTimes {
   double edges = 0, distance = 0, tracking = 0, mapping = 0, temporal = 0, stereo = 0, labelling = 0, total = 0;  // ms
 };
 
+// What the stereo search gave each edge, a count per outcome: where the
+// depths are lost (no candidate, too many to compare, none alike, alike at
+// several places), told apart for new edges (their whole row searched) and
+// propagated ones (their 2-sigma interval).
+struct StereoOutcomes {
+  int no_candidate = 0;  // no candidate passed the checks (or only at disparity 0)
+  int over_listed = 0;   // more candidates than listed (mapping.stereo_max_listed): not compared
+  int unlike = 0;        // none alike enough by the views' grey levels (stereo_match.min_correlation)
+  int ambiguous = 0;     // alike at several places (stereo_match.same_place_px): no measurement
+  int measured = 0;      // a measurement, fused
+  int total() const { return no_candidate + over_listed + unlike + ambiguous + measured; }
+  StereoOutcomes& operator+=(const StereoOutcomes& o) {
+    no_candidate += o.no_candidate, over_listed += o.over_listed, unlike += o.unlike, ambiguous += o.ambiguous,
+        measured += o.measured;
+    return *this;
+  }
+};
+
 struct FrameResult {
   Timestamp t = 0;
   std::vector<DetectedEdge> edges;
@@ -154,6 +172,7 @@ struct FrameResult {
   double nearest_obstacle_m = kNaN;
   bool vision_alarm = false, sonar_alarm = false, alarm = false;
   bool tracking_lost = false;
+  StereoOutcomes stereo_new, stereo_propagated;  // stereo mode; each edge of the frame in one of them
   Eigen::Isometry3d T_new_previous = Eigen::Isometry3d::Identity();
   StageTimes ms;
 };
@@ -174,7 +193,7 @@ class Detector {
 
  private:
   void stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right_image, const EdgeMap& right,
-                     std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state);
+                     std::vector<DetectedEdge>& edges, std::vector<InverseDepth>& state, FrameResult& r);
   // An earlier frame the temporal search looks into: T (earlier <- new), and
   // the covariance of its translation's length (m^2, the earlier frame's axes).
   struct PastFrame;
@@ -255,6 +274,12 @@ class Detector {
   };
   std::array<StereoPart, 2> stereo_parts_;
   std::vector<const float*> candidates_of_;
+  enum class StereoOutcome : std::uint8_t { no_candidate, over_listed, unlike, ambiguous, measured };
+  struct StereoEdgeOutcome {
+    StereoOutcome outcome;
+    bool is_new;  // no depth before the search
+  };
+  std::vector<StereoEdgeOutcome> stereo_outcome_;  // each edge's, this frame
   std::vector<InverseDepth> state_;            // the new edges' depth state while it is built
   std::vector<TrackedEdge> tracked_, unconfirmed_;
   struct Segment {                             // a temporal search's epipolar segment

@@ -285,6 +285,36 @@ TEST(Detector, FirstFrameHasAboutTheTargetEdgeCount) {
   EXPECT_LT(r.edges.size(), 1.25 * target);
 }
 
+TEST(Detector, CountsWhatTheStereoSearchGaveEachEdge) {
+  // The Aloe pair twice, as a robot standing still sees it: the first frame's
+  // edges are all new, and its depths are all the stereo search's.
+  const std::string dir = std::string(THINOBS_TEST_DATA) + "/middlebury-aloe/";
+  StereoInput in;
+  in.left = cv::imread(dir + "aloeL.jpg", cv::IMREAD_GRAYSCALE);
+  in.right = cv::imread(dir + "aloeR.jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(in.left.empty() || in.right.empty());
+  RectifiedGeometry g;
+  g.width = in.left.cols, g.height = in.left.rows, g.fx = g.fy = 3740, g.cx = (g.width - 1) / 2.0,
+  g.cy = (g.height - 1) / 2.0, g.baseline = 0.16;
+  Detector det(DetectorConfig{}, g);
+  const FrameResult first = det.process(in);
+  const auto with_depth = [](const FrameResult& r) {
+    return static_cast<int>(std::count_if(r.edges.begin(), r.edges.end(), [](const DetectedEdge& e) { return e.rho > 0; }));
+  };
+  EXPECT_EQ(first.stereo_new.total(), static_cast<int>(first.edges.size()));
+  EXPECT_EQ(first.stereo_propagated.total(), 0);
+  EXPECT_EQ(first.stereo_new.measured, with_depth(first));
+  // A real pair's row holds many alike edges: every way of losing a depth occurs.
+  EXPECT_GT(first.stereo_new.no_candidate, 0);
+  EXPECT_GT(first.stereo_new.ambiguous, 0);
+  EXPECT_GT(first.stereo_new.over_listed, 0);
+
+  in.t += 50'000'000;
+  const FrameResult second = det.process(in);
+  EXPECT_EQ(second.stereo_new.total() + second.stereo_propagated.total(), static_cast<int>(second.edges.size()));
+  EXPECT_GT(second.stereo_propagated.measured, first.stereo_new.measured / 2) << "the depths found again in their intervals";
+}
+
 TEST(Detector, RefusesWhatItCannotDo) {
   RectifiedGeometry mono;
   mono.width = 64, mono.height = 48, mono.fx = mono.fy = 50, mono.cx = 31.5, mono.cy = 23.5;

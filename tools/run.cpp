@@ -6,6 +6,16 @@
 namespace thinobs::cli {
 namespace fs = std::filesystem;
 
+namespace {
+
+nlohmann::json per_frame(const StereoOutcomes& sum, double frames) {
+  return {{"no_candidate", sum.no_candidate / frames}, {"over_listed", sum.over_listed / frames},
+          {"unlike", sum.unlike / frames},             {"ambiguous", sum.ambiguous / frames},
+          {"measured", sum.measured / frames}};
+}
+
+}  // namespace
+
 int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const std::function<void(int, int)>& progress) {
   std::string volume_source = "configuration";
   if (!opt.volume_from_config && seq.volume()) {
@@ -26,6 +36,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
   ResultsWriter writer(out);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   StageTimes sum;
+  StereoOutcomes stereo_new, stereo_propagated;  // summed over the frames
   int written = 0, skipped = 0, lost = 0;
   std::size_t next_sonar = 0;
   std::optional<Timestamp> previous;
@@ -101,6 +112,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     sum.temporal += r.ms.temporal;
     sum.mapping += r.ms.mapping, sum.labelling += r.ms.labelling, sum.total += r.ms.total;
     lost += r.tracking_lost;
+    stereo_new += r.stereo_new, stereo_propagated += r.stereo_propagated;
     ++written;
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(seq.frame_count()));
   }
@@ -118,6 +130,9 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
       {"frames_written", written},
       {"frames_skipped", skipped},
       {"tracking_lost_frames", lost},
+      {"stereo_edges_per_frame", opt.config.mode == Mode::stereo
+                                     ? nlohmann::json{{"new", per_frame(stereo_new, n)}, {"propagated", per_frame(stereo_propagated, n)}}
+                                     : nlohmann::json(nullptr)},
       {"ms_per_frame",
        {{"edges", sum.edges / n},
         {"distance", sum.distance / n},
