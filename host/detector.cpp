@@ -127,7 +127,7 @@ void Detector::stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right
       // At several places, a new edge's candidates (its whole row) are
       // compared by the views' grey levels, and so are a propagated edge's
       // (within its 2-sigma interval) unless compare_propagated is off.
-      if (c.places > 1 && (config_.stereo_match.compare_propagated || !(state[i].rho > 0)))
+      if (c.places > 1 && (config_.stereo_match.compare_propagated || stereo_outcome_[i].is_new))
         c = choose_stereo_match(left_image, right_image, edges[i].x, edges[i].y, candidates_of_[i], s.count,
                                 config_.stereo_match);
       // Nothing like the edge, or alike at several places: no measurement.

@@ -75,7 +75,16 @@ TEST(Detector, PoleGetsAccurateDepthsAndAnAlarmBeforeItIsReached) {
   // The alarm comes while the pole is still ahead, beyond the volume's near end.
   ASSERT_FALSE(j["alarms"]["first_alarm_m"].is_null());
   EXPECT_GT(j["alarms"]["first_alarm_m"].get<double>(), seq.volume()->z_min);
-  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  ASSERT_TRUE(fs::exists(out / "summary.json"));
+  // Most of a frame's edges are propagated, and most of those measured again.
+  std::ifstream in(out / "summary.json");
+  const auto stereo = nlohmann::json::parse(in)["stereo_edges_per_frame"];
+  ASSERT_TRUE(stereo.is_object());
+  double new_edges = 0, propagated = 0;
+  for (const auto& [outcome, count] : stereo["new"].items()) new_edges += count.get<double>();
+  for (const auto& [outcome, count] : stereo["propagated"].items()) propagated += count.get<double>();
+  EXPECT_GT(propagated, new_edges);
+  EXPECT_GT(stereo["propagated"]["measured"].get<double>(), 0.5 * propagated);
 }
 
 TEST(Detector, NoAlarmInTheObstacleFreeCorridor) {
