@@ -59,6 +59,17 @@ synth::SynthOptions photo_corridor(int width, int height, std::vector<synth::Mot
   return o;
 }
 
+// The Middlebury Aloe pair, a single real frame, and its rectified geometry (false: not read).
+bool aloe_pair(StereoInput& in, RectifiedGeometry& g) {
+  const std::string dir = std::string(THINOBS_TEST_DATA) + "/middlebury-aloe/";
+  in.left = cv::imread(dir + "aloeL.jpg", cv::IMREAD_GRAYSCALE);
+  in.right = cv::imread(dir + "aloeR.jpg", cv::IMREAD_GRAYSCALE);
+  if (in.left.empty() || in.right.empty()) return false;
+  g.width = in.left.cols, g.height = in.left.rows, g.fx = g.fy = 3740, g.cx = (g.width - 1) / 2.0,
+  g.cy = (g.height - 1) / 2.0, g.baseline = 0.16;
+  return true;
+}
+
 }  // namespace
 
 TEST(Detector, PoleGetsAccurateDepthsAndAnAlarmBeforeItIsReached) {
@@ -279,14 +290,9 @@ TEST(Detector, FirstFrameHasAboutTheTargetEdgeCount) {
   // The threshold controller works frame to frame; on the first frame the
   // detector repeats it on the same image, so that a single frame (a real
   // picture, here the Middlebury Aloe pair) does not get 4x its edges.
-  const std::string dir = std::string(THINOBS_TEST_DATA) + "/middlebury-aloe/";
   StereoInput in;
-  in.left = cv::imread(dir + "aloeL.jpg", cv::IMREAD_GRAYSCALE);
-  in.right = cv::imread(dir + "aloeR.jpg", cv::IMREAD_GRAYSCALE);
-  ASSERT_FALSE(in.left.empty() || in.right.empty());
   RectifiedGeometry g;
-  g.width = in.left.cols, g.height = in.left.rows, g.fx = g.fy = 3740, g.cx = (g.width - 1) / 2.0,
-  g.cy = (g.height - 1) / 2.0, g.baseline = 0.16;
+  ASSERT_TRUE(aloe_pair(in, g));
   Detector det(DetectorConfig{}, g);
   const FrameResult r = det.process(in);
   const double target = DetectorConfig{}.threshold.target_edges * (double(g.width) * g.height / (640.0 * 480.0));
@@ -297,14 +303,9 @@ TEST(Detector, FirstFrameHasAboutTheTargetEdgeCount) {
 TEST(Detector, CountsWhatTheStereoSearchGaveEachEdge) {
   // The Aloe pair twice, as a robot standing still sees it: the first frame's
   // edges are all new, and its depths are all the stereo search's.
-  const std::string dir = std::string(THINOBS_TEST_DATA) + "/middlebury-aloe/";
   StereoInput in;
-  in.left = cv::imread(dir + "aloeL.jpg", cv::IMREAD_GRAYSCALE);
-  in.right = cv::imread(dir + "aloeR.jpg", cv::IMREAD_GRAYSCALE);
-  ASSERT_FALSE(in.left.empty() || in.right.empty());
   RectifiedGeometry g;
-  g.width = in.left.cols, g.height = in.left.rows, g.fx = g.fy = 3740, g.cx = (g.width - 1) / 2.0,
-  g.cy = (g.height - 1) / 2.0, g.baseline = 0.16;
+  ASSERT_TRUE(aloe_pair(in, g));
   Detector det(DetectorConfig{}, g);
   const FrameResult first = det.process(in);
   const auto with_depth = [](const FrameResult& r) {
