@@ -1,8 +1,10 @@
 #include "host/detector.hpp"
+#include "host/config.hpp"
 #include "host/image_noise.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace thinobs {
@@ -29,11 +31,29 @@ void keep_spread(std::vector<TrackedEdge>& edges, int count) {
   edges.resize(count);
 }
 
+// Before any member is built from it: a NaN blur or a zero cell size would fail inside them.
+const DetectorConfig& validated(const DetectorConfig& config) {
+  if (const auto problem = config_problem(config)) throw std::invalid_argument("configuration: " + problem->what);
+  return config;
+}
+
 }  // namespace
+
+std::optional<std::string> rig_problem(const DetectorConfig& config, const RectifiedGeometry& geometry) {
+  const double b = geometry.baseline;
+  if (!(b > 0)) return "stereo mode needs a stereo pair (the geometry has no baseline)";
+  if (b < config.min_baseline_m || b > config.max_baseline_m) {
+    std::ostringstream s;
+    s << "the stereo baseline is " << b << " m, outside rig.min_baseline_m .. rig.max_baseline_m (" << config.min_baseline_m
+      << " .. " << config.max_baseline_m << " m): a calibration in millimetres? (a rig really so wide or narrow sets them)";
+    return s.str();
+  }
+  return std::nullopt;
+}
 
 Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geometry,
                    const std::optional<SonarRing>& sonar_ring)
-    : config_(config),
+    : config_(validated(config)),
       geometry_(geometry),
       backend_(make_backend(config.backend, config.opencl_device)),
       glue_threads_(!backend_->runs_own_cpu_threads()),
@@ -50,8 +70,8 @@ Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geomet
           std::lround((config.mode == Mode::mono ? config.mono_alarm_edges : config.labels.alarm_edges) *
                       std::sqrt(double(geometry.width) * geometry.height / (640.0 * 480.0))))),
       gyro_bias_(config.tracker) {
-  if (config_.mode == Mode::stereo && !(geometry_.baseline > 0))
-    throw std::invalid_argument("stereo mode needs a stereo pair (the geometry has no baseline)");
+  if (config_.mode == Mode::stereo)
+    if (const auto problem = rig_problem(config_, geometry_)) throw std::invalid_argument(*problem);
   if (sonar_ring) sonar_.emplace(*sonar_ring, config_.volume, geometry_.T_B_C.inverse());
 }
 

@@ -45,6 +45,10 @@ struct DetectorConfig {
   // end, z_min). A new edge searches its row from disparity 0 to B f / this;
   // an edge with a depth around it, within the same bounds.
   double stereo_min_depth_m = 0;
+  // m: a stereo rig's baseline must lie within these (rig_problem). Outside,
+  // the calibration is most likely in millimetres or off by a sign: 60 m gave
+  // no alarm at all. A rig wider or narrower than these sets its own.
+  double min_baseline_m = 0.01, max_baseline_m = 2.0;
   double stereo_sigma_px = 0.5;          // disparity noise of one clean stereo match [px]
   // Stereo: for a steep edge (its normal within 45 degrees of the row) the
   // candidates of the rows this many above and below count too (a pixel of
@@ -126,6 +130,10 @@ struct DetectorConfig {
   double stereo_min_aperture_cos = 0.3;  // the same for the stereo search
   Volume volume = ground_robot_volume();
 };
+
+// Why stereo cannot run on this geometry with this configuration (no
+// baseline, or one outside [min_baseline_m, max_baseline_m]); nullopt when it can.
+std::optional<std::string> rig_problem(const DetectorConfig& config, const RectifiedGeometry& geometry);
 
 struct StereoInput {
   Timestamp t = 0;

@@ -22,6 +22,24 @@ Eigen::Isometry3d right_from_left(const PinholeCamera& left, const PinholeCamera
   return right.T_BS.inverse() * left.T_BS;
 }
 
+// What a hand-made calibration gets wrong that rectification would silently
+// turn into a blind detector: the cameras swapped, or not side by side.
+void check_stereo_pair(const Eigen::Isometry3d& right_from_left) {
+  const Eigen::Vector3d c = -(right_from_left.linear().transpose() * right_from_left.translation());  // cam1 in cam0's axes
+  if (!(c.norm() > 0)) throw std::invalid_argument("cam0 and cam1 are at the same place (T_BS): no baseline");
+  if (std::abs(c.x()) < std::max(std::abs(c.y()), std::abs(c.z())))
+    throw std::invalid_argument("cam1 sits at (" + std::to_string(c.x()) + ", " + std::to_string(c.y()) + ", " +
+                                std::to_string(c.z()) +
+                                ") m from cam0, in cam0's axes (T_BS): not beside it along x, so their rows cannot be aligned");
+  if (c.x() < 0)
+    throw std::invalid_argument("cam1 sits " + std::to_string(-c.x()) +
+                                " m to the left of cam0 (T_BS): the cameras look swapped; cam0 must be the left one");
+  const double angle_deg = Eigen::AngleAxisd(right_from_left.linear()).angle() * 180 / 3.14159265358979323846;
+  if (angle_deg > 30)
+    throw std::invalid_argument("cam0 and cam1 look " + std::to_string(angle_deg) +
+                                " degrees apart (T_BS): not a stereo pair");
+}
+
 }  // namespace
 
 bool Rectifier::already_rectified(const PinholeCamera& l, const PinholeCamera& r) {
@@ -58,6 +76,7 @@ Rectifier::Rectifier(const PinholeCamera& left, const std::optional<PinholeCamer
   if (right->width != left.width || right->height != left.height)
     throw std::invalid_argument("cam0 and cam1 have different resolutions");
 
+  check_stereo_pair(right_from_left(left, *right));
   if (already_rectified(left, *right)) {
     pass_through_ = true;
     geometry_.fx = left.fu, geometry_.fy = left.fv, geometry_.cx = left.cu, geometry_.cy = left.cv;

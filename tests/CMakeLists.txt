@@ -28,6 +28,7 @@ add_executable(thinobs_tests
   test_backend_equivalence.cpp
   test_opencl.cpp
   test_allocations.cpp
+  test_results.cpp
 )
 target_link_libraries(thinobs_tests PRIVATE thinobs_tools GTest::gtest_main)
 target_compile_definitions(thinobs_tests PRIVATE THINOBS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -47,6 +48,11 @@ add_test(NAME cli_bad_sensor_yaml_is_named
   COMMAND thinobs_cli sgbm ${CMAKE_CURRENT_SOURCE_DIR}/data/broken-sequence -o ${CMAKE_BINARY_DIR}/test-tmp/broken-out)
 set_tests_properties(cli_bad_sensor_yaml_is_named PROPERTIES
   PASS_REGULAR_EXPRESSION "error: .*broken-sequence/mav0/cam0/sensor.yaml:[0-9]+")
+
+# --device without the OpenCL backend would be ignored: it stops instead.
+add_test(NAME cli_device_needs_opencl
+  COMMAND thinobs_cli run ${CMAKE_CURRENT_SOURCE_DIR}/data/broken-sequence -o ${CMAKE_BINARY_DIR}/test-tmp/device-out --device 0:0)
+set_tests_properties(cli_device_needs_opencl PROPERTIES PASS_REGULAR_EXPRESSION "--device: names an OpenCL device: it needs --backend opencl")
 
 # The OpenCL devices --device can name (PoCL's CPU device where tools/setup.sh installed it).
 add_test(NAME cli_devices COMMAND thinobs_cli devices)

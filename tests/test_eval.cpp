@@ -293,3 +293,33 @@ TEST(ThinStructures, ARodIsThinAWallsCornerIsNot) {
   flat(cv::Rect(20, 5, 6, 70)) = 11.0f;
   EXPECT_EQ(cv::countNonZero(thin_structure_mask(flat)), 0);
 }
+
+// A run whose files went missing (an unwritable folder, a copy cut short) is
+// said to be so, not scored silently as a detector that saw nothing.
+TEST(Eval, MissingResultFilesAreReported) {
+  const fs::path seq_dir = test::generated("cable", 0, 320, 240, 8);
+  const Sequence seq = Sequence::open(seq_dir);
+  const fs::path run = test::scratch("missing_run");
+  {
+    ResultsWriter w(run);
+    for (std::size_t i = 0; i < seq.frame_count(); ++i) {
+      ResultFrame r;
+      r.t = seq.timestamp(i);
+      const cv::Mat1f none(240, 320, kNone);
+      w.write(r, none, none, cv::Mat1b(240, 320, uchar(0)), {});  // every frame has its files
+    }
+  }
+  std::vector<std::string> said;
+  const auto collect = [&](const std::string& m) { said.push_back(m); };
+  evaluate_run(seq_dir, run, collect);
+  EXPECT_TRUE(said.empty()) << said.front();
+  const fs::path gone = ResultFiles{run}.obstacle(seq.timestamp(3));
+  fs::remove(gone);
+  evaluate_run(seq_dir, run, collect);
+  ASSERT_EQ(said.size(), 1u);
+  EXPECT_NE(said[0].find("1 disparity or obstacle files of the " + std::to_string(seq.frame_count()) +
+                         " frames with ground truth are missing"),
+            std::string::npos)
+      << said[0];
+  EXPECT_NE(said[0].find(gone.string()), std::string::npos) << said[0];
+}

@@ -84,3 +84,17 @@ TEST(Pfm, TruncatedOrBadFilesNameTheFile) {
     }
   }
 }
+
+// A header that claims more than the file holds is refused before anything is
+// allocated (65536 x 65536 would be 16 GiB for a one-channel map).
+TEST(Pfm, AHeaderLargerThanTheFileIsRefusedBeforeAllocating) {
+  const auto dir = test::scratch("pfm_huge");
+  std::ofstream(dir / "huge.pfm", std::ios::binary) << "Pf\n65536 65536\n-1\n" << std::string(100000, '\0');
+  try {
+    pfm::read(dir / "huge.pfm");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("huge.pfm: PFM data is truncated: the header says 65536x65536"), std::string::npos)
+        << e.what();
+  }
+}

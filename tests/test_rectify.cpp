@@ -95,3 +95,31 @@ TEST(Rectify, AlreadyRectifiedNeedsEveryCondition) {
   const Rectifier rect(l, rot);
   EXPECT_NEAR(rect.geometry().baseline, 0.12, 1e-9);
 }
+
+TEST(Rectify, ASwappedOrStackedPairIsNamed) {
+  PinholeCamera l;
+  l.width = 640, l.height = 480, l.fu = l.fv = 500, l.cu = 319.5, l.cv = 239.5;
+  const auto error_of = [&](const PinholeCamera& r) {
+    try {
+      Rectifier rect(l, r);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  PinholeCamera swapped = l;
+  swapped.T_BS.translation() = Eigen::Vector3d(-0.12, 0, 0);
+  EXPECT_NE(error_of(swapped).find("the cameras look swapped"), std::string::npos) << error_of(swapped);
+  PinholeCamera stacked = l;
+  stacked.T_BS.translation() = Eigen::Vector3d(0.01, 0.12, 0);
+  EXPECT_NE(error_of(stacked).find("not beside it along x"), std::string::npos) << error_of(stacked);
+  PinholeCamera same = l;
+  EXPECT_NE(error_of(same).find("at the same place"), std::string::npos) << error_of(same);
+  PinholeCamera apart = l;
+  apart.T_BS.translation() = Eigen::Vector3d(0.12, 0, 0);
+  apart.T_BS.linear() = Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  EXPECT_NE(error_of(apart).find("degrees apart"), std::string::npos) << error_of(apart);
+  PinholeCamera good = l;
+  good.T_BS.translation() = Eigen::Vector3d(0.12, 0.002, 0);
+  EXPECT_EQ(error_of(good), "accepted");
+}

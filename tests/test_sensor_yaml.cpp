@@ -90,3 +90,23 @@ TEST(SensorYaml, WrongValuesAreNamed) {
   EXPECT_NE(error_of(dir / "volume.yaml", [&] { yaml::read_volume(dir / "volume.yaml"); }).find("volume.yaml"),
             std::string::npos);
 }
+
+// A hand-typed calibration's NaN or misplaced principal point stops the read,
+// naming file:line, instead of a blind run or an OpenCV assertion.
+TEST(SensorYaml, NonFiniteAndImplausibleValuesAreNamed) {
+  const auto dir = test::scratch("yaml_plausible");
+  const std::string tbs = "T_BS:\n  cols: 4\n  rows: 4\n  data: [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]\n";
+  const auto says = [&](const std::string& text, const std::string& message) {
+    test::write_file(dir / "cam.yaml", text);
+    const std::string e = error_of(dir / "cam.yaml", [&] { yaml::read_camera(dir / "cam.yaml"); });
+    EXPECT_NE(e.find(message), std::string::npos) << e;
+  };
+  says(tbs + "resolution: [752, 480]\nintrinsics: [458, 457, .nan, 248]\n",
+       "cam.yaml:6: intrinsics: expected a finite number, got .nan");
+  says("T_BS:\n  cols: 4\n  rows: 4\n  data: [1,0,0,.nan, 0,1,0,0, 0,0,1,0, 0,0,0,1]\nresolution: [752, 480]\n"
+       "intrinsics: [458, 457, 367, 248]\n",
+       "cam.yaml:4: T_BS.data: expected a finite number, got .nan");
+  says(tbs + "resolution: [752, 480]\nintrinsics: [458, 457, 3670, 248]\n",
+       "cam.yaml:6: the principal point (cu, cv) must lie inside the 752x480 image");
+  says(tbs + "resolution: [752, 480]\nintrinsics: [458, 457, 367, -248]\n", "principal point");
+}

@@ -79,13 +79,23 @@ TEST(Sequence, MalformedFilesStopBeforeAnyWork) {
     EXPECT_THROW(Sequence::open(dir), InputError);
   }
   {
+    // A bad row is not a bad file: it is reported and the sequence opens.
     const fs::path dir = test::copy_of(good, "seq_bad_csv");
     std::ofstream(dir / "mav0/sonar0/data.csv", std::ios::app) << "12,1,2\n";
+    Collect c;
+    EXPECT_EQ(Sequence::open(dir, c.reporter()).frame_count(), Sequence::open(good).frame_count());
+    ASSERT_EQ(c.messages.size(), 1u);
+    EXPECT_NE(c.messages[0].find("sonar0/data.csv:"), std::string::npos) << c.messages[0];
+  }
+  {
+    // A sequence with no frame is an error, not an empty success.
+    const fs::path dir = test::copy_of(good, "seq_no_frames");
+    test::write_file(dir / "mav0/cam0/data.csv", "#timestamp [ns],filename\n");
     try {
       Sequence::open(dir);
-      ADD_FAILURE() << "a sonar row with 3 columns was accepted";
+      ADD_FAILURE() << "a sequence without frames was accepted";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("sonar0/data.csv:"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("cam0/data.csv: lists no frame"), std::string::npos) << e.what();
     }
   }
   EXPECT_THROW(Sequence::open(test::scratch("not_a_sequence")), InputError);

@@ -139,7 +139,11 @@ int main(int argc, char** argv) {
       if (!run_config.empty()) o.volume_from_config = load_config(run_config, o.config);  // before any work
       if (!run_mode.empty()) o.config.mode = run_mode == "mono" ? Mode::mono : Mode::stereo;
       if (!run_backend.empty()) o.config.backend = run_backend;
-      if (!run_device.empty()) o.config.opencl_device = run_device;
+      if (!run_device.empty()) {
+        if (o.config.backend != "opencl")
+          throw CLI::ValidationError("--device", "names an OpenCL device: it needs --backend opencl (or backend: opencl in --config)");
+        o.config.opencl_device = run_device;
+      }
       o.overlay = run_overlay;
       const Sequence seq = Sequence::open(run_seq);
       const int n = cli::run_detector(seq, run_out, o, cli::progress_line("run"));

@@ -30,6 +30,8 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
                          "mono mode needs odometry for its metric scale (none in this sequence): use --mode stereo");
   if (opt.config.mode == Mode::stereo && !seq.stereo())
     throw InputError::at(seq.dir() / "mav0" / "cam1", 0, "stereo mode needs the right camera (none in this sequence): use --mode mono");
+  if (opt.config.mode == Mode::stereo)
+    if (const auto problem = rig_problem(opt.config, g)) throw InputError::at(seq.dir() / "mav0" / "cam1" / "sensor.yaml", 0, *problem);
   Detector detector(opt.config, g, seq.sonar_ring());
   const MotionPriorSource priors(g.T_B_C, seq.odometry(), seq.imu(),
                                  seq.imu_sensor() ? seq.imu_sensor()->T_BS : Eigen::Isometry3d::Identity());
@@ -128,7 +130,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
       {"device", detector.backend().device()},
       {"sequence", seq.dir().string()},
       {"frames_written", written},
-      {"frames_skipped", skipped},
+      {"frames_skipped", skipped + seq.dropped_rows()},
       {"tracking_lost_frames", lost},
       {"stereo_edges_per_frame", opt.config.mode == Mode::stereo
                                      ? nlohmann::json{{"new", per_frame(stereo_new, n)}, {"propagated", per_frame(stereo_propagated, n)}}

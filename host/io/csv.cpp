@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 namespace thinobs::csv {
@@ -43,7 +44,7 @@ Eigen::Isometry3d pose(const Row& r, int c, const fs::path& f) {
 
 }  // namespace
 
-std::vector<Row> read(const fs::path& file, int columns) {
+std::vector<Row> read(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw InputError::at(file, 0, "cannot open");
   std::vector<Row> rows;
@@ -59,9 +60,6 @@ std::vector<Row> read(const fs::path& file, int columns) {
     std::string f;
     while (std::getline(ss, f, ',')) row.fields.push_back(trim(f));
     if (!t.empty() && t.back() == ',') row.fields.emplace_back();
-    if (columns > 0 && static_cast<int>(row.fields.size()) != columns)
-      throw InputError::at(file, line, "expected " + std::to_string(columns) + " columns, found " +
-                                           std::to_string(row.fields.size()));
     rows.push_back(std::move(row));
   }
   return rows;
@@ -92,23 +90,6 @@ bool to_bool01(const Row& row, int column, const fs::path& file) {
   return v == 1;
 }
 
-std::vector<Row> in_time_order(std::vector<Row> rows, const fs::path& file, const Reporter& report) {
-  std::vector<Row> kept;
-  kept.reserve(rows.size());
-  std::int64_t last = 0;
-  for (auto& r : rows) {
-    const std::int64_t t = to_int64(r, 0, file);
-    if (!kept.empty() && t <= last) {
-      report(file.string() + ":" + std::to_string(r.line) + ": timestamp " + std::to_string(t) +
-             " is not after the previous row's " + std::to_string(last) + "; row skipped");
-      continue;
-    }
-    last = t;
-    kept.push_back(std::move(r));
-  }
-  return kept;
-}
-
 Writer::Writer(const fs::path& file, const std::string& header) : file_(file), out_(file) {
   if (!out_) throw InputError::at(file, 0, "cannot create");
   out_ << header << "\n";
@@ -130,51 +111,89 @@ std::string Writer::number(double v) {
   return std::string(buf, end);
 }
 
-std::vector<ImuSample> read_imu(const fs::path& file, const Reporter& report) {
-  std::vector<ImuSample> out;
-  for (const Row& r : in_time_order(read(file, 7), file, report))
-    out.push_back({to_int64(r, 0, file), vec3(r, 1, file), vec3(r, 4, file)});
-  return out;
+namespace {
+
+double finite(const Row& r, int c, const fs::path& f) {
+  const double v = to_double(r, c, f);
+  if (!std::isfinite(v))
+    throw InputError::at(f, r.line, "column " + std::to_string(c + 1) + ": '" + r.fields[c] + "' is not a finite number");
+  return v;
 }
 
-std::vector<PoseSample> read_poses(const fs::path& file, const Reporter& report) {
-  std::vector<PoseSample> out;
-  for (const Row& r : in_time_order(read(file, 8), file, report)) out.push_back({to_int64(r, 0, file), pose(r, 1, file)});
-  return out;
-}
+Eigen::Vector3d finite3(const Row& r, int c, const fs::path& f) { return {finite(r, c, f), finite(r, c + 1, f), finite(r, c + 2, f)}; }
 
-std::vector<GroundTruthState> read_ground_truth(const fs::path& file, const Reporter& report) {
-  std::vector<GroundTruthState> out;
-  for (const Row& r : in_time_order(read(file, 17), file, report))
-    out.push_back({to_int64(r, 0, file), pose(r, 1, file), vec3(r, 8, file), vec3(r, 11, file), vec3(r, 14, file)});
-  return out;
-}
-
-std::vector<SonarReading> read_sonar(const fs::path& file, int count, const Reporter& report) {
-  std::vector<SonarReading> out;
-  for (const Row& r : in_time_order(read(file, count + 1), file, report)) {
-    SonarReading s{to_int64(r, 0, file), {}};
-    for (int i = 0; i < count; ++i) {
-      const double v = to_double(r, i + 1, file);
-      if (!std::isnan(v) && v < 0) throw InputError::at(file, r.line, "negative sonar range");
-      s.range_m.push_back(v);
+// Every row through `parse` (Row -> a sample with a timestamp t). A row it
+// refuses (wrong column count, a field that is no number, a value out of
+// range, a NaN where a measurement must be) is reported by file:line and
+// skipped, as is one that goes back in time: a bad row must not cost the run.
+// Only a file that cannot be read stops it.
+template <class Parse>
+auto parse_rows(const fs::path& file, int columns, const Reporter& report, Parse parse) {
+  std::vector<decltype(parse(Row{}))> out;
+  for (const Row& r : read(file)) {
+    try {
+      if (static_cast<int>(r.fields.size()) != columns)
+        throw InputError::at(file, r.line, "expected " + std::to_string(columns) + " columns, found " +
+                                               std::to_string(r.fields.size()));
+      auto sample = parse(r);
+      if (!out.empty() && sample.t <= out.back().t)
+        throw InputError::at(file, r.line, "timestamp " + std::to_string(sample.t) + " is not after the previous row's " +
+                                               std::to_string(out.back().t));
+      out.push_back(std::move(sample));
+    } catch (const InputError& e) {
+      report(std::string(e.what()) + "; row skipped");
     }
-    out.push_back(std::move(s));
   }
   return out;
 }
 
+Eigen::Isometry3d finite_pose(const Row& r, int c, const fs::path& f) {
+  for (int k = c; k < c + 7; ++k) finite(r, k, f);
+  return pose(r, c, f);
+}
+
+}  // namespace
+
+std::vector<ImuSample> read_imu(const fs::path& file, const Reporter& report) {
+  return parse_rows(file, 7, report, [&](const Row& r) {
+    return ImuSample{to_int64(r, 0, file), finite3(r, 1, file), finite3(r, 4, file)};
+  });
+}
+
+std::vector<PoseSample> read_poses(const fs::path& file, const Reporter& report) {
+  return parse_rows(file, 8, report, [&](const Row& r) { return PoseSample{to_int64(r, 0, file), finite_pose(r, 1, file)}; });
+}
+
+std::vector<GroundTruthState> read_ground_truth(const fs::path& file, const Reporter& report) {
+  return parse_rows(file, 17, report, [&](const Row& r) {
+    return GroundTruthState{to_int64(r, 0, file), finite_pose(r, 1, file), finite3(r, 8, file), finite3(r, 11, file),
+                            finite3(r, 14, file)};
+  });
+}
+
+std::vector<SonarReading> read_sonar(const fs::path& file, int count, const Reporter& report) {
+  return parse_rows(file, count + 1, report, [&](const Row& r) {
+    SonarReading s{to_int64(r, 0, file), {}};
+    for (int i = 0; i < count; ++i) {
+      const double v = to_double(r, i + 1, file);  // NaN: no echo
+      if (!std::isnan(v) && !(v >= 0 && v < std::numeric_limits<double>::infinity()))
+        throw InputError::at(file, r.line, "column " + std::to_string(i + 2) + ": sonar range " + r.fields[i + 1] +
+                                               " is not a distance (NaN for no echo)");
+      s.range_m.push_back(v);
+    }
+    return s;
+  });
+}
+
 std::vector<GroundTruthFrame> read_gt_frames(const fs::path& file, const Reporter& report) {
-  std::vector<GroundTruthFrame> out;
-  for (const Row& r : in_time_order(read(file, 5), file, report))
-    out.push_back({to_int64(r, 0, file), to_bool01(r, 1, file), to_double(r, 2, file), to_bool01(r, 3, file),
-                   to_double(r, 4, file)});
-  return out;
+  return parse_rows(file, 5, report, [&](const Row& r) {
+    return GroundTruthFrame{to_int64(r, 0, file), to_bool01(r, 1, file), to_double(r, 2, file), to_bool01(r, 3, file),
+                            to_double(r, 4, file)};
+  });
 }
 
 std::vector<ResultFrame> read_result_frames(const fs::path& file, const Reporter& report) {
-  std::vector<ResultFrame> out;
-  for (const Row& r : in_time_order(read(file, 8), file, report)) {
+  return parse_rows(file, 8, report, [&](const Row& r) {
     ResultFrame f;
     f.t = to_int64(r, 0, file);
     f.vision_alarm = to_bool01(r, 1, file);
@@ -184,18 +203,19 @@ std::vector<ResultFrame> read_result_frames(const fs::path& file, const Reporter
     f.n_obstacle_edges = static_cast<int>(to_int64(r, 5, file));
     f.nearest_obstacle_m = to_double(r, 6, file);
     f.ms = to_double(r, 7, file);
-    out.push_back(f);
-  }
-  return out;
+    return f;
+  });
 }
 
 std::vector<ImageEntry> read_image_list(const fs::path& file, const Reporter& report) {
-  std::vector<ImageEntry> out;
-  for (const Row& r : in_time_order(read(file, 2), file, report)) {
+  return parse_rows(file, 2, report, [&](const Row& r) {
     if (r.fields[1].empty()) throw InputError::at(file, r.line, "empty file name");
-    out.push_back({to_int64(r, 0, file), r.fields[1], r.line});
-  }
-  return out;
+    // A name no file system holds (over 255 bytes, a NUL) would stop the run
+    // where the frame is read; it is a bad row like any other.
+    if (r.fields[1].size() > 255 || r.fields[1].find('\0') != std::string::npos)
+      throw InputError::at(file, r.line, "file name is not a file name (" + std::to_string(r.fields[1].size()) + " bytes)");
+    return ImageEntry{to_int64(r, 0, file), r.fields[1], r.line};
+  });
 }
 
 }  // namespace thinobs::csv

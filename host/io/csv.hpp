@@ -17,18 +17,14 @@ struct Row {
   std::vector<std::string> fields;
 };
 
-// Reads every data row (comments and blank lines skipped). Throws InputError
-// naming file:line when a row does not have `columns` fields (0 = any count).
-std::vector<Row> read(const std::filesystem::path& file, int columns);
+// Reads every data row (comments and blank lines skipped); throws InputError
+// naming the file when it cannot be opened.
+std::vector<Row> read(const std::filesystem::path& file);
 
 // Parse one field; throws InputError naming file:line and the column.
 std::int64_t to_int64(const Row& row, int column, const std::filesystem::path& file);
 double to_double(const Row& row, int column, const std::filesystem::path& file);  // accepts nan
 bool to_bool01(const Row& row, int column, const std::filesystem::path& file);
-
-// Keeps rows whose timestamp (column 0) strictly increases; each row that goes
-// back in time or repeats one is reported by file:line and dropped.
-std::vector<Row> in_time_order(std::vector<Row> rows, const std::filesystem::path& file, const Reporter& report);
 
 // Writes rows and flushes each, so that a run stopped midway leaves a valid file.
 class Writer {
@@ -42,7 +38,10 @@ class Writer {
   std::ofstream out_;
 };
 
-// Readers for the contract's CSVs.
+// Readers for the contract's CSVs. A row that cannot be used (wrong column
+// count, not a number, a NaN measurement, a negative range, a timestamp not
+// after the last) is reported by file:line and skipped; only a file that
+// cannot be opened throws.
 std::vector<ImuSample> read_imu(const std::filesystem::path& file, const Reporter& report);
 std::vector<PoseSample> read_poses(const std::filesystem::path& file, const Reporter& report);  // odom0
 std::vector<GroundTruthState> read_ground_truth(const std::filesystem::path& file, const Reporter& report);

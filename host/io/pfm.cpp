@@ -52,8 +52,16 @@ cv::Mat read(const fs::path& file) {
     throw InputError::at(file, 0, "bad PFM size " + std::to_string(width) + "x" + std::to_string(height));
   if (scale == 0) throw InputError::at(file, 0, "PFM scale must not be 0");
   in.get();  // exactly one whitespace character ends the header
-  cv::Mat image(height, width, channels == 1 ? CV_32FC1 : CV_32FC3);
+  // The header's size against the file's, before anything is allocated: a
+  // damaged header must not ask for gigabytes.
   const std::size_t row_bytes = static_cast<std::size_t>(width) * channels * sizeof(float);
+  const auto data_start = static_cast<std::uintmax_t>(in.tellg());
+  std::error_code size_error;
+  const std::uintmax_t file_bytes = fs::file_size(file, size_error);
+  if (size_error || file_bytes < data_start || (file_bytes - data_start) / row_bytes < static_cast<std::uintmax_t>(height))
+    throw InputError::at(file, 0, "PFM data is truncated: the header says " + std::to_string(width) + "x" +
+                                      std::to_string(height) + ", more than the file holds");
+  cv::Mat image(height, width, channels == 1 ? CV_32FC1 : CV_32FC3);
   for (int y = height - 1; y >= 0; --y) {
     in.read(reinterpret_cast<char*>(image.ptr<float>(y)), static_cast<std::streamsize>(row_bytes));
     if (!in) throw InputError::at(file, 0, "PFM data is truncated");
@@ -79,7 +87,8 @@ void write(const fs::path& file, const cv::Mat& image, ByteOrder order) {
     out.write(reinterpret_cast<const char*>(row.ptr<float>()),
               static_cast<std::streamsize>(row.total() * row.elemSize()));
   }
-  if (!out) throw InputError::at(file, 0, "write failed");
+  out.close();  // a full disk shows when the last buffer goes out
+  if (!out) throw InputError::at(file, 0, "write failed (is the disk full?)");
 }
 
 }  // namespace thinobs::pfm

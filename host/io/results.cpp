@@ -4,6 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "host/error.hpp"
 #include "host/io/pfm.hpp"
 
 namespace thinobs {
@@ -11,8 +12,23 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path make_dirs(const fs::path& out) {
-  for (const char* sub : {"disparity", "sigma", "obstacle"}) fs::create_directories(out / sub);
+  for (const char* sub : {"disparity", "sigma", "obstacle"}) {
+    std::error_code e;
+    fs::create_directories(out / sub, e);
+    if (e) throw InputError::at(out / sub, 0, "cannot create the results folder: " + e.message());
+  }
   return out;
+}
+
+// A picture not written stops the run: frames.csv must not list a frame whose files are missing.
+void write_png(const fs::path& file, const cv::Mat& image) {
+  bool written = false;
+  try {
+    written = cv::imwrite(file.string(), image);
+  } catch (const cv::Exception& e) {
+    throw InputError::at(file, 0, std::string("cannot write: ") + e.what());
+  }
+  if (!written) throw InputError::at(file, 0, "cannot write (is the folder writable, the disk full?)");
 }
 }  // namespace
 
@@ -26,10 +42,10 @@ void ResultsWriter::write(const ResultFrame& f, const cv::Mat& disparity, const 
   const ResultFiles files{out_};
   pfm::write(files.disparity(f.t), disparity);
   pfm::write(files.sigma(f.t), sigma);
-  cv::imwrite(files.obstacle(f.t).string(), obstacle);
+  write_png(files.obstacle(f.t), obstacle);
   if (!overlay.empty()) {
     fs::create_directories(out_ / "overlay");
-    cv::imwrite(files.overlay(f.t).string(), overlay);
+    write_png(files.overlay(f.t), overlay);
   }
   // The row goes last: a frame listed in frames.csv has all its files.
   frames_ << (std::to_string(f.t) + "," + std::to_string(int(f.vision_alarm)) + "," + std::to_string(int(f.sonar_alarm)) +
@@ -43,8 +59,12 @@ void ResultsWriter::write_summary(const nlohmann::json& summary) const {
   {
     std::ofstream out(tmp);
     out << summary.dump(2) << "\n";
+    out.close();
+    if (!out) throw InputError::at(tmp, 0, "cannot write (is the folder writable, the disk full?)");
   }
-  fs::rename(tmp, out_ / "summary.json");  // never a half-written summary
+  std::error_code e;
+  fs::rename(tmp, out_ / "summary.json", e);  // never a half-written summary
+  if (e) throw InputError::at(out_ / "summary.json", 0, "cannot write: " + e.message());
 }
 
 nlohmann::json volume_json(const Volume& v, const std::string& source) {

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -32,12 +33,17 @@ YAML::Node key(const YAML::Node& root, const char* name, const fs::path& file) {
   return n;
 }
 
+// Calibration values are finite: a NaN passes every comparison that would
+// otherwise catch it, and fails much later with no file named.
 double number(const YAML::Node& n, const fs::path& file, const std::string& what) {
+  double v = 0;
   try {
-    return n.as<double>();
+    v = n.as<double>();
   } catch (const YAML::Exception&) {
     throw InputError::at(file, line_of(n), what + ": expected a number");
   }
+  if (!std::isfinite(v)) throw InputError::at(file, line_of(n), what + ": expected a finite number, got " + n.Scalar());
+  return v;
 }
 
 std::vector<double> numbers(const YAML::Node& n, std::size_t count, const fs::path& file, const std::string& what) {
@@ -102,6 +108,10 @@ PinholeCamera read_camera(const fs::path& file) {
   const auto k = numbers(key(n, "intrinsics", file), 4, file, "intrinsics");
   c.fu = k[0], c.fv = k[1], c.cu = k[2], c.cv = k[3];
   if (!(c.fu > 0 && c.fv > 0)) throw InputError::at(file, line_of(n["intrinsics"]), "focal lengths must be positive");
+  if (!(c.cu >= 0 && c.cu <= c.width && c.cv >= 0 && c.cv <= c.height))
+    throw InputError::at(file, line_of(n["intrinsics"]),
+                         "the principal point (cu, cv) must lie inside the " + std::to_string(c.width) + "x" +
+                             std::to_string(c.height) + " image");
   if (n["distortion_model"] && n["distortion_model"].as<std::string>() != "radial-tangential")
     throw InputError::at(file, line_of(n["distortion_model"]), "only distortion_model: radial-tangential is supported");
   if (n["distortion_coefficients"]) {

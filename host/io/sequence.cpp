@@ -18,7 +18,10 @@ Sequence Sequence::open(const fs::path& dir, Reporter report) {
 
   const fs::path cam0 = mav / "cam0", cam1 = mav / "cam1";
   s.left_camera_ = yaml::read_camera(cam0 / "sensor.yaml");
-  auto left_list = csv::read_image_list(cam0 / "data.csv", s.report_);
+  auto left_list = csv::read_image_list(cam0 / "data.csv", [&](const std::string& m) {
+    ++s.dropped_rows_;
+    s.report_(m);
+  });
   if (fs::exists(cam1)) s.right_camera_ = yaml::read_camera(cam1 / "sensor.yaml");
 
   std::map<Timestamp, csv::ImageEntry> right_by_time;
@@ -31,6 +34,7 @@ Sequence Sequence::open(const fs::path& dir, Reporter report) {
       if (it == right_by_time.end()) {
         s.report_((cam0 / "data.csv").string() + ":" + std::to_string(e.line) + ": frame " + std::to_string(e.t) +
                   " has no cam1 image with the same timestamp; frame skipped");
+        ++s.dropped_rows_;
         continue;
       }
       f.right = cam1 / "data" / it->second.filename;
@@ -38,6 +42,7 @@ Sequence Sequence::open(const fs::path& dir, Reporter report) {
     }
     s.frames_.push_back(f);
   }
+  if (s.frames_.empty()) throw InputError::at(cam0 / "data.csv", 0, "lists no frame" + std::string(s.dropped_rows_ ? " that can be read" : ""));
   try {
     s.rectifier_ = std::make_shared<Rectifier>(s.left_camera_, s.right_camera_);
   } catch (const std::invalid_argument& e) {
@@ -67,8 +72,10 @@ Sequence Sequence::open(const fs::path& dir, Reporter report) {
 std::optional<cv::Mat> Sequence::read_grey(const fs::path& file, std::size_t i, int line) const {
   const std::string where = file.string() + " (frame " + std::to_string(i) + ", " +
                             (file.parent_path().parent_path() / "data.csv").string() + ":" + std::to_string(line) + ")";
-  if (!fs::exists(file)) {
-    report_(where + ": image is missing; frame skipped");
+  std::error_code error;
+  if (!fs::exists(file, error)) {
+    report_(where + ": image is " + (error ? "unreadable (" + error.message() + ")" : std::string("missing")) +
+            "; frame skipped");
     return std::nullopt;
   }
   cv::Mat grey = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);

@@ -1,8 +1,9 @@
 #pragma once
 // A sequence by DATA.md: an EuRoC/ASL folder, optionally with odometry,
 // sonar and ground truth. Opening reads and checks every calibration and CSV
-// (a malformed one stops here, before any work); images are read per frame,
-// and a missing or unreadable one is reported and its frame skipped.
+// (an unreadable or malformed file stops here, before any work; a bad row is
+// reported and skipped); images are read per frame, and a missing or
+// unreadable one is reported and its frame skipped.
 #include <filesystem>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -33,6 +34,8 @@ class Sequence {
   const PinholeCamera& left_camera() const { return left_camera_; }
 
   std::size_t frame_count() const { return frames_.size(); }
+  // Rows of cam0/data.csv that gave no frame (a bad row, no cam1 partner): reported when opened.
+  int dropped_rows() const { return dropped_rows_; }
   Timestamp timestamp(std::size_t i) const { return frames_.at(i).t; }
   // The rectified pair of frame i, or nullopt (reported) when an image is missing or unreadable.
   std::optional<StereoFrame> load(std::size_t i) const;
@@ -65,6 +68,7 @@ class Sequence {
   std::optional<PinholeCamera> right_camera_;
   std::shared_ptr<const Rectifier> rectifier_;  // maps are built once and shared by copies
   std::vector<FrameFiles> frames_;
+  int dropped_rows_ = 0;
   std::optional<ImuSensor> imu_sensor_;
   std::vector<ImuSample> imu_;
   std::vector<PoseSample> odometry_;

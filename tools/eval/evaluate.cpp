@@ -41,6 +41,8 @@ SequenceScore evaluate_run(const fs::path& sequence, const fs::path& run, const 
   score.name = seq.name();
   const ResultFiles files{run};
   if (!fs::exists(files.frames_csv())) report(files.frames_csv().string() + ": missing; every frame counts as no alarm");
+  int scored = 0, missing = 0;
+  fs::path first_missing;
   for (std::size_t i = 0; i < seq.frame_count(); ++i) {
     const Timestamp t = seq.timestamp(i);
     const fs::path gt_disp = seq.gt_disparity_file(t), gt_obs = seq.gt_obstacle_file(t);
@@ -49,9 +51,17 @@ SequenceScore evaluate_run(const fs::path& sequence, const fs::path& run, const 
     in.gt_disparity = read_disparity(gt_disp, cv::Size(seq.geometry().width, seq.geometry().height));
     in.gt_obstacle = read_mask(gt_obs, in.gt_disparity.size());
     if (fs::exists(files.disparity(t))) in.disparity = read_disparity(files.disparity(t), in.gt_disparity.size());
+    else if (missing++ == 0) first_missing = files.disparity(t);
     if (fs::exists(files.obstacle(t))) in.labels = read_mask(files.obstacle(t), in.gt_disparity.size());
+    else if (missing++ == 0) first_missing = files.obstacle(t);
     score_frame(in, seq.geometry(), *seq.volume(), score.pixels);
+    ++scored;
   }
+  // A run that lost files must not read as a detector that saw nothing.
+  if (missing > 0)
+    report(run.string() + ": " + std::to_string(missing) + " disparity or obstacle files of the " + std::to_string(scored) +
+           " frames with ground truth are missing (the first: " + first_missing.string() +
+           "); they are scored as predicting nothing");
   if (!seq.gt_frames().empty()) {
     score.has_alarm_truth = true;
     const auto run_frames =
