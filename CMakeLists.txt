@@ -54,6 +54,7 @@ add_library(thinobs STATIC
   host/image_noise.cpp
   host/labelling.cpp
   host/stereo_match.cpp
+  host/vision_check.cpp
   host/detector.cpp
   host/config.cpp
   ref/edges.cpp

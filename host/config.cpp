@@ -68,7 +68,7 @@ const Order kOrders[] = {
     {"threshold.min_gain", "threshold.gain", false},        {"mapping.min_rho", "mapping.max_rho", true},
     {"mapping.temporal_frames", "mapping.temporal_long_frames", false},
     {"mono.temporal_frames", "mono.temporal_long_frames", false},
-    {"labels.cnt_l", "labels.cnt_h", false},                {"rig.min_baseline_m", "rig.max_baseline_m", true},                {"volume.x_min", "volume.x_max", true},
+    {"labels.cnt_l", "labels.cnt_h", false},                {"rig.min_baseline_m", "rig.max_baseline_m", true},     {"vision.dark_level", "vision.bright_level", true},                {"volume.x_min", "volume.x_max", true},
     {"volume.y_min", "volume.y_max", true},                 {"volume.z_min", "volume.z_max", true},
 };
 
@@ -112,6 +112,12 @@ std::vector<Entry> entries(DetectorConfig& c) {
       {"tracker", "min_match_share", &c.tracker.min_match_share, in(0, 1), "or fewer than this share of the tracked edges"},
       {"rig", "min_baseline_m", &c.min_baseline_m, positive, "m: a stereo rig's baseline must be at least this (a calibration in millimetres stops the run)"},
       {"rig", "max_baseline_m", &c.max_baseline_m, positive, "m: and at most this"},
+      {"tracker", "prior_disagreement", &c.tracker.prior_disagreement, positive, "a tracked step farther from the odometry's than this share of its length (+ 3 prior_translation_sigma) is flagged unreliable"},
+      {"vision", "dark_level", &c.vision.dark_level, in(0, 255), "grey level: a pixel at or below is black"},
+      {"vision", "bright_level", &c.vision.bright_level, in(0, 255), "grey level: a pixel at or above is white"},
+      {"vision", "clipped_share", &c.vision.clipped_share, above(0, 1), "a frame with this share of black (white) pixels is flagged dark (saturated)"},
+      {"vision", "frozen_mean_diff", &c.vision.frozen_mean_diff, non_negative, "grey levels: an image this close to the last, while the odometry moved, is frozen (not used)"},
+      {"vision", "min_edges", &c.vision.min_edges, non_negative, "per 640x480 frame (scaled with the area): fewer edges are flagged few_edges"},
       {"mapping", "stereo_min_depth_m", &c.stereo_min_depth_m, non_negative, "m: nearest depth the stereo search looks at: a new edge searches disparities up to B f / this (0: the volume's z_min)"},
       {"mapping", "stereo_sigma_px", &c.stereo_sigma_px, positive, "px: disparity noise of one clean stereo match"},
       {"mapping", "stereo_row_band", &c.stereo_row_band, in(0, 8), "a steep edge's (normal within 45 degrees of the row) stereo candidates include the edges of this many rows above and below"},

@@ -31,6 +31,21 @@ void keep_spread(std::vector<TrackedEdge>& edges, int count) {
   edges.resize(count);
 }
 
+// Whether a prior says the camera moved: odometry's translation, or a gyro's turn.
+bool moved(const MotionPrior& p) {
+  constexpr double kMinStepM = 0.002, kMinTurnRad = 0.002;
+  if (p.source == MotionPrior::Source::odometry && p.T_new_current.translation().norm() >= kMinStepM) return true;
+  return p.gyro && Eigen::AngleAxisd(p.T_new_current.linear()).angle() >= kMinTurnRad;
+}
+
+// A tracked step the odometry contradicts: farther from its translation than
+// a share of its length, beyond its noise.
+bool disagrees_with_odometry(const Eigen::Isometry3d& tracked, const MotionPrior& prior, const TrackerParams& p) {
+  if (prior.source != MotionPrior::Source::odometry) return false;
+  const Eigen::Vector3d t = prior.T_new_current.translation();
+  return (tracked.translation() - t).norm() > p.prior_disagreement * t.norm() + 3 * p.prior_translation_sigma;
+}
+
 // Before any member is built from it: a NaN blur or a zero cell size would fail inside them.
 const DetectorConfig& validated(const DetectorConfig& config) {
   if (const auto problem = config_problem(config)) throw std::invalid_argument("configuration: " + problem->what);
@@ -73,6 +88,8 @@ Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geomet
   if (config_.mode == Mode::stereo)
     if (const auto problem = rig_problem(config_, geometry_)) throw std::invalid_argument(*problem);
   if (sonar_ring) sonar_.emplace(*sonar_ring, config_.volume, geometry_.T_B_C.inverse());
+  min_edges_ = static_cast<int>(
+      std::lround(config_.vision.min_edges * (double(geometry_.width) * geometry_.height / (640.0 * 480.0))));
 }
 
 void Detector::stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right_image, const EdgeMap& right,
@@ -367,6 +384,24 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   r.t = frame.t;
   if (frame.left.cols != geometry_.width || frame.left.rows != geometry_.height)
     throw std::invalid_argument("frame size differs from the geometry's");
+  // A frozen camera repeats its last image while the robot moves: nothing in
+  // it is new, and matched as new it made the motion 41 % short. It is not
+  // used; only the sonars watch. Without odometry or gyro it cannot be told
+  // from standing still.
+  if (have_previous_ && frame.prior && moved(*frame.prior) && same_image(frame.left, previous_left_, config_.vision)) {
+    r.blind = Blindness::frozen;
+    r.T_new_previous = frame.prior->T_new_current;
+    if (sonar_) {
+      for (const SonarReading& s : frame.sonar) sonar_->add(s);
+      r.sonar_alarm = sonar_->alarm();
+    }
+    r.alarm = r.sonar_alarm;
+    edges.clear();
+    r.edges = std::move(edges);
+    r.ms.total = ms_since(start);
+    return;
+  }
+  r.blind = clipped_image(frame.left, config_.vision);
 
   // 1. Edges of both views (same thresholds), and the distance field of the left ones.
   auto t0 = std::chrono::steady_clock::now();
@@ -390,6 +425,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     backend_->edges(frame.left, plan, left_edges_);
   }
   threshold_.update(static_cast<int>(left_edges_.edges.size()));
+  if (r.blind == Blindness::none && static_cast<int>(left_edges_.edges.size()) < min_edges_) r.blind = Blindness::few_edges;
   r.ms.edges = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
   // The field is read no farther than the tracker's search radius and the propagation's match distance.
@@ -478,6 +514,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
       }
       const TrackResult tr = track(tracked, left_edges_, field_, geometry_, prior, params, glue_threads_);
       r.tracking_lost = tr.lost;
+      r.tracking_unreliable = !tr.lost && disagrees_with_odometry(tr.T_new_current, prior, config_.tracker);
       // Lost: stereo starts the map afresh rather than carry depths with a wrong
       // pose; mono, which could not, carries them with the prior.
       T = tr.lost ? prior.T_new_current : tr.T_new_current;
@@ -676,6 +713,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   past_.push_back(std::move(now));
   previous_t_ = frame.t;
   have_previous_ = true;
+  frame.left.copyTo(previous_left_);
   r.edges = std::move(edges);
   r.ms.total = ms_since(start);
 }

@@ -23,6 +23,7 @@
 #include "host/sonar_alarm.hpp"
 #include "host/stereo_match.hpp"
 #include "host/tracker.hpp"
+#include "host/vision_check.hpp"
 
 namespace thinobs {
 
@@ -128,6 +129,7 @@ struct DetectorConfig {
   double min_aperture_cos = 0.3;         // a match's variance grows as 1/cos^2 of the angle between the
                                          // edge normal and the search line, up to 1/min_aperture_cos^2
   double stereo_min_aperture_cos = 0.3;  // the same for the stereo search
+  VisionCheckParams vision;              // when a frame is flagged blind (FrameResult::blind)
   Volume volume = ground_robot_volume();
 };
 
@@ -138,7 +140,9 @@ std::optional<std::string> rig_problem(const DetectorConfig& config, const Recti
 struct StereoInput {
   Timestamp t = 0;
   cv::Mat1b left, right;               // rectified grey; right empty in mono mode
-  std::optional<MotionPrior> prior;    // from odometry / IMU (MotionPriorSource); what it lacks: constant velocity
+  // From odometry / IMU (MotionPriorSource), since the last frame used
+  // (FrameResult::used); what it lacks: constant velocity.
+  std::optional<MotionPrior> prior;
   std::vector<SonarReading> sonar;     // readings since the last frame
 };
 
@@ -180,6 +184,15 @@ struct FrameResult {
   double nearest_obstacle_m = kNaN;
   bool vision_alarm = false, sonar_alarm = false, alarm = false;
   bool tracking_lost = false;
+  // The tracked step disagreed with the odometry's (TrackerParams::prior_disagreement).
+  // Only a flag: the two cannot tell which of them failed, and with wheels
+  // that slipped the tracked step is the better one (docs/DETECTOR.md step 3).
+  bool tracking_unreliable = false;
+  // Whether the frame could support detection (host/vision_check.hpp). A
+  // frozen frame is not used at all: no edges, only the sonars' alarm, and the
+  // next frame's prior runs from the last frame used (StereoInput::prior).
+  Blindness blind = Blindness::none;
+  bool used() const { return blind != Blindness::frozen; }
   StereoOutcomes stereo_new, stereo_propagated;  // stereo mode; each edge of the frame in one of them
   Eigen::Isometry3d T_new_previous = Eigen::Isometry3d::Identity();
   StageTimes ms;
@@ -238,6 +251,8 @@ class Detector {
   bool have_previous_ = false;
   Timestamp previous_t_ = 0;
   std::vector<DetectedEdge> previous_;
+  cv::Mat1b previous_left_;  // the last used frame's left image: a frozen camera repeats it
+  int min_edges_ = 0;        // vision.min_edges scaled with the image area
   Eigen::Isometry3d last_motion_ = Eigen::Isometry3d::Identity();
   GyroBias gyro_bias_;
   double last_dt_ = 0;

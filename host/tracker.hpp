@@ -90,6 +90,11 @@ struct TrackerParams {
   int max_edges = 1500;            // track with at most this many edges, spread over the image (0: all)
   int min_matches = 30;            // fewer: tracking is lost
   double min_match_share = 0.2;    // or fewer than this share of the edges
+  // A tracked step farther from the odometry's than this share of its length
+  // (plus 3 prior_translation_sigma) is flagged unreliable
+  // (FrameResult::tracking_unreliable): slipping wheels, a camera that sees
+  // only moving things. The tracker's compromise stays the motion.
+  double prior_disagreement = 0.25;
 };
 
 struct TrackResult {

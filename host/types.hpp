@@ -123,6 +123,7 @@ struct ResultFrame {
   int n_edges = 0, n_obstacle_edges = 0;
   double nearest_obstacle_m = kNaN;
   double ms = 0;
+  bool vision_ok = true;  // false: the frame could not support detection (dark, saturated, frozen, few edges)
 };
 
 }  // namespace thinobs

@@ -391,3 +391,86 @@ TEST(Detector, AnObstacleStaysAlarmedWhileTheRobotStandsBeforeIt) {
   }
   EXPECT_EQ(alarmed, standing) << "every standing frame keeps the alarm";
 }
+
+// A black, a saturated, a grey and a frozen frame in the middle of a run: each
+// is flagged in frames.csv (vision_ok 0), counted in summary.json by its
+// cause and said on the command line, and the run goes on. The frozen frame
+// (the last image again while the odometry moved) is not used, so the motion
+// carries on from the odometry.
+TEST(Detector, BlindFramesAreFlaggedAndAFrozenOneIsNotUsed) {
+  const fs::path good = test::generated("cable", 24);
+  const fs::path dir = test::copy_of(good, "det_blind_frames");
+  const Sequence probe = Sequence::open(dir);
+  const auto image = [&](int cam, std::size_t i) {
+    return dir / "mav0" / ("cam" + std::to_string(cam)) / "data" / (std::to_string(probe.timestamp(i)) + ".png");
+  };
+  const cv::Size size(probe.geometry().width, probe.geometry().height);
+  for (int cam : {0, 1}) {
+    cv::imwrite(image(cam, 6).string(), cv::Mat1b(size, uchar(3)));
+    cv::imwrite(image(cam, 9).string(), cv::Mat1b(size, uchar(255)));
+    cv::imwrite(image(cam, 12).string(), cv::Mat1b(size, uchar(128)));
+    fs::copy_file(image(cam, 14), image(cam, 15), fs::copy_options::overwrite_existing);
+  }
+  const Sequence seq = Sequence::open(dir);
+  std::vector<std::string> said;
+  cli::RunOptions o;
+  o.report = [&](const std::string& m) { said.push_back(m); };
+  const fs::path out = test::scratch("det_blind_frames_out");
+  cli::run_detector(seq, out, o);
+  const auto frames = csv::read_result_frames(out / "frames.csv", stderr_reporter());
+  ASSERT_EQ(frames.size(), seq.frame_count());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const bool blind = i == 6 || i == 9 || i == 12 || i == 15;
+    EXPECT_EQ(frames[i].vision_ok, !blind) << "frame " << i;
+  }
+  EXPECT_EQ(frames[15].n_edges, 0) << "a frozen frame is not used";
+  std::ifstream in(out / "summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["blind_frames"], (nlohmann::json{{"dark", 1}, {"saturated", 1}, {"few_edges", 1}, {"frozen", 1}}));
+  EXPECT_EQ(summary["tracking_unreliable_frames"].get<int>(), 0);
+  ASSERT_EQ(said.size(), 8u);
+  EXPECT_NE(said[0].find("frame 6 (" + std::to_string(seq.timestamp(6)) + "): vision blind (dark)"), std::string::npos) << said[0];
+  EXPECT_NE(said[1].find("frame 7"), std::string::npos) << said[1];
+  EXPECT_NE(said[1].find("vision back"), std::string::npos) << said[1];
+  EXPECT_NE(said[2].find("(saturated)"), std::string::npos) << said[2];
+  EXPECT_NE(said[4].find("(few_edges)"), std::string::npos) << said[4];
+  EXPECT_NE(said[6].find("frame 15"), std::string::npos) << said[6];
+  EXPECT_NE(said[6].find("(frozen)"), std::string::npos) << said[6];
+  // The motion over the frozen frame is the odometry's: the chained poses
+  // stay as near the truth as the untouched run's.
+  const fs::path ref_out = test::scratch("det_blind_frames_ref");
+  cli::run_detector(Sequence::open(good), ref_out, {});
+  std::ifstream ref_in(ref_out / "summary.json");
+  const auto ref = nlohmann::json::parse(ref_in);
+  EXPECT_LT(summary["motion"]["end_drift_share"].get<double>(), ref["motion"]["end_drift_share"].get<double>() + 0.02)
+      << "untouched: " << ref["motion"]["end_drift_share"];
+}
+
+// Odometry that claims three times the motion the images show (slipping
+// wheels, a wrong wheel radius): the tracked steps disagree with it by more
+// than a quarter of its length and are flagged. They stay the motion: pulled
+// by the prior they drift, but the odometry alone would drift twice as far.
+TEST(Detector, TrackingThatTheOdometryContradictsIsMarkedUnreliable) {
+  const fs::path dir = test::copy_of(test::generated("cable", 24), "det_odometry_slips");
+  const fs::path odom = dir / "mav0" / "odom0" / "data.csv";
+  std::vector<csv::Row> rows = csv::read(odom);
+  std::ofstream out(odom);
+  out << "#timestamp [ns],p_x [m],p_y [m],p_z [m],q_w,q_x,q_y,q_z\n";
+  for (const csv::Row& r : rows) {
+    out << r.fields[0];
+    for (int c = 1; c < 8; ++c) out << "," << (c <= 3 ? std::to_string(3 * std::stod(r.fields[c])) : r.fields[c]);
+    out << "\n";
+  }
+  out.close();
+  const fs::path run = test::scratch("det_odometry_slips_out");
+  cli::run_detector(Sequence::open(dir), run, {});
+  std::ifstream in(run / "summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  EXPECT_GT(summary["tracking_unreliable_frames"].get<int>(), 15) << summary["tracking_unreliable_frames"];
+  EXPECT_LT(summary["motion"]["end_drift_share"].get<double>(), 0.6 * summary["motion"]["prior_end_drift_share"].get<double>());
+  // The untouched sequence has none.
+  const fs::path ref = test::scratch("det_odometry_true_out");
+  cli::run_detector(Sequence::open(test::generated("cable", 24)), ref, {});
+  std::ifstream ref_in(ref / "summary.json");
+  EXPECT_EQ(nlohmann::json::parse(ref_in)["tracking_unreliable_frames"].get<int>(), 0);
+}

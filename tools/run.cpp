@@ -1,5 +1,7 @@
 #include "tools/run.hpp"
 
+#include <map>
+
 #include "host/io/results.hpp"
 #include "host/motion_prior.hpp"
 
@@ -39,7 +41,20 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
   const float nan = std::numeric_limits<float>::quiet_NaN();
   StageTimes sum;
   StereoOutcomes stereo_new, stereo_propagated;  // summed over the frames
-  int written = 0, skipped = 0, lost = 0;
+  int written = 0, skipped = 0, lost = 0, unreliable = 0;
+  std::map<std::string, int> blind;  // frames by what made them blind
+  // The first frame of each blind stretch and the frame that ends it go to
+  // the command line: an engineer must see when only the sonars watched.
+  Blindness was = Blindness::none;
+  const auto report_blindness = [&](std::size_t i, Timestamp t, const FrameResult& f) {
+    if (f.blind == was) return;
+    if (f.blind != Blindness::none)
+      opt.report("frame " + std::to_string(i) + " (" + std::to_string(t) + "): vision blind (" + blindness_name(f.blind) +
+                 "); only the sonars watch");
+    else
+      opt.report("frame " + std::to_string(i) + " (" + std::to_string(t) + "): vision back");
+    was = f.blind;
+  };
   std::size_t next_sonar = 0;
   std::optional<Timestamp> previous;
   // Motion against the ground truth, when the sequence has one: per-step
@@ -70,7 +85,8 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     if (previous) in.prior = priors.between(*previous, frame->t);
     while (next_sonar < seq.sonar().size() && seq.sonar()[next_sonar].t <= frame->t) in.sonar.push_back(seq.sonar()[next_sonar++]);
     detector.process(in, r);
-    if (previous) {
+    report_blindness(i, frame->t, r);
+    if (previous && r.used()) {
       const auto b0 = interpolate_pose(truth, *previous), b1 = interpolate_pose(truth, frame->t);
       if (b0 && b1) {
         const Eigen::Isometry3d gt = g.T_B_C.inverse() * b1->inverse() * *b0 * g.T_B_C;  // p_new = gt p_previous
@@ -86,7 +102,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
         ++steps;
       }
     }
-    previous = frame->t;
+    if (r.used()) previous = frame->t;  // a frozen frame's motion goes into the next frame's prior
 
     cv::Mat1f disparity(g.height, g.width, nan), sigma(g.height, g.width, nan);
     cv::Mat1b obstacle(g.height, g.width, uchar(0));
@@ -107,6 +123,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     row.n_obstacle_edges = r.obstacle_edges;
     row.nearest_obstacle_m = r.nearest_obstacle_m;
     row.ms = r.ms.total;
+    row.vision_ok = r.blind == Blindness::none;
     writer.write(row, disparity, sigma, obstacle,
                  opt.overlay ? draw_overlay(frame->left, disparity, obstacle, row, g.disparity_scale() / opt.config.volume.z_min)
                              : cv::Mat());
@@ -114,6 +131,8 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     sum.temporal += r.ms.temporal;
     sum.mapping += r.ms.mapping, sum.labelling += r.ms.labelling, sum.total += r.ms.total;
     lost += r.tracking_lost;
+    unreliable += r.tracking_unreliable;
+    if (r.blind != Blindness::none) ++blind[blindness_name(r.blind)];
     stereo_new += r.stereo_new, stereo_propagated += r.stereo_propagated;
     ++written;
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(seq.frame_count()));
@@ -132,6 +151,8 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
       {"frames_written", written},
       {"frames_skipped", skipped + seq.dropped_rows()},
       {"tracking_lost_frames", lost},
+      {"tracking_unreliable_frames", unreliable},
+      {"blind_frames", blind},
       {"stereo_edges_per_frame", opt.config.mode == Mode::stereo
                                      ? nlohmann::json{{"new", per_frame(stereo_new, n)}, {"propagated", per_frame(stereo_propagated, n)}}
                                      : nlohmann::json(nullptr)},

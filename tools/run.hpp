@@ -14,6 +14,7 @@ struct RunOptions {
   DetectorConfig config;
   bool volume_from_config = false;  // else the sequence's gt/volume.yaml when it has one
   bool overlay = false;
+  Reporter report = stderr_reporter();  // blind stretches of frames
 };
 
 // Returns the number of frames written.

@@ -128,13 +128,15 @@ Eigen::Vector3d finite3(const Row& r, int c, const fs::path& f) { return {finite
 // skipped, as is one that goes back in time: a bad row must not cost the run.
 // Only a file that cannot be read stops it.
 template <class Parse>
-auto parse_rows(const fs::path& file, int columns, const Reporter& report, Parse parse) {
+auto parse_rows(const fs::path& file, int columns, const Reporter& report, Parse parse, int optional_columns = 0) {
   std::vector<decltype(parse(Row{}))> out;
   for (const Row& r : read(file)) {
     try {
-      if (static_cast<int>(r.fields.size()) != columns)
-        throw InputError::at(file, r.line, "expected " + std::to_string(columns) + " columns, found " +
-                                               std::to_string(r.fields.size()));
+      const int n = static_cast<int>(r.fields.size());
+      if (n < columns || n > columns + optional_columns)
+        throw InputError::at(file, r.line, "expected " + std::to_string(columns) +
+                                               (optional_columns ? " to " + std::to_string(columns + optional_columns) : "") +
+                                               " columns, found " + std::to_string(n));
       auto sample = parse(r);
       if (!out.empty() && sample.t <= out.back().t)
         throw InputError::at(file, r.line, "timestamp " + std::to_string(sample.t) + " is not after the previous row's " +
@@ -203,8 +205,9 @@ std::vector<ResultFrame> read_result_frames(const fs::path& file, const Reporter
     f.n_obstacle_edges = static_cast<int>(to_int64(r, 5, file));
     f.nearest_obstacle_m = to_double(r, 6, file);
     f.ms = to_double(r, 7, file);
+    f.vision_ok = r.fields.size() < 9 || to_bool01(r, 8, file);  // a method that writes no flag saw every frame
     return f;
-  });
+  }, 1);
 }
 
 std::vector<ImageEntry> read_image_list(const fs::path& file, const Reporter& report) {

@@ -35,7 +35,7 @@ void write_png(const fs::path& file, const cv::Mat& image) {
 ResultsWriter::ResultsWriter(const fs::path& out)
     : out_(make_dirs(out)),
       frames_(out / "frames.csv",
-              "#timestamp [ns],vision_alarm,sonar_alarm,alarm,n_edges,n_obstacle_edges,nearest_obstacle_m,ms") {}
+              "#timestamp [ns],vision_alarm,sonar_alarm,alarm,n_edges,n_obstacle_edges,nearest_obstacle_m,ms,vision_ok") {}
 
 void ResultsWriter::write(const ResultFrame& f, const cv::Mat& disparity, const cv::Mat& sigma, const cv::Mat& obstacle,
                           const cv::Mat& overlay) {
@@ -51,7 +51,7 @@ void ResultsWriter::write(const ResultFrame& f, const cv::Mat& disparity, const 
   frames_ << (std::to_string(f.t) + "," + std::to_string(int(f.vision_alarm)) + "," + std::to_string(int(f.sonar_alarm)) +
               "," + std::to_string(int(f.alarm)) + "," + std::to_string(f.n_edges) + "," +
               std::to_string(f.n_obstacle_edges) + "," + csv::Writer::number(f.nearest_obstacle_m) + "," +
-              csv::Writer::number(f.ms));
+              csv::Writer::number(f.ms) + "," + std::to_string(int(f.vision_ok)));
 }
 
 void ResultsWriter::write_summary(const nlohmann::json& summary) const {
