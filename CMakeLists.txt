@@ -16,6 +16,7 @@ option(THINOBS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 include(cmake/Warnings.cmake)
 include(cmake/SimdArch.cmake)
+include(cmake/Sanitizers.cmake)
 # No fused multiply-add contraction: the backends must round alike, so that
 # float decisions (which pixel a search visits) agree bit for bit.
 add_compile_options(-ffp-contract=off)
@@ -107,9 +108,17 @@ set_target_properties(thinobs_cli PROPERTIES OUTPUT_NAME thinobs)
 target_link_libraries(thinobs_cli PRIVATE thinobs_tools CLI11::CLI11)
 thinobs_warnings(thinobs_cli)
 
+# A long run's memory, frame after frame (tools/soak.sh).
+add_executable(thinobs_soak tools/soak.cpp)
+target_link_libraries(thinobs_soak PRIVATE thinobs)
+thinobs_warnings(thinobs_soak)
+
 if(THINOBS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  if(THINOBS_FUZZ)
+    add_subdirectory(tests/fuzz)
+  endif()
 endif()
 if(THINOBS_BUILD_BENCH)
   add_subdirectory(bench)

@@ -177,38 +177,7 @@ std::vector<Entry> entries(DetectorConfig& c) {
 
 int line_of(const YAML::Node& n) { return n.Mark().line + 1; }
 
-}  // namespace
-
-std::optional<ConfigProblem> config_problem(const DetectorConfig& config) {
-  DetectorConfig c = config;
-  const auto table = entries(c);
-  for (const Entry& e : table)
-    if (!e.domain.holds(e.number()))
-      return ConfigProblem{e.name(), "", e.name() + ": " + Domain::number_text(e.number()) + " is not " + e.domain.text()};
-  const auto value = [&](const std::string& name) {
-    return std::find_if(table.begin(), table.end(), [&](const Entry& e) { return e.name() == name; })->number();
-  };
-  for (const Order& o : kOrders) {
-    const double a = value(o.first), b = value(o.second);
-    if (o.strict ? !(a < b) : !(a <= b))
-      return ConfigProblem{o.first, o.second,
-                           std::string(o.first) + " (" + Domain::number_text(a) + ") must be " + (o.strict ? "<" : "<=") +
-                               " " + o.second + " (" + Domain::number_text(b) + ")"};
-  }
-  return std::nullopt;
-}
-
-bool load_config(const std::filesystem::path& file, DetectorConfig& config) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::BadFile&) {
-    throw InputError::at(file, 0, "cannot read configuration");
-  } catch (const YAML::Exception& e) {
-    throw InputError::at(file, e.mark.line + 1, e.msg);
-  }
-  if (root.IsNull()) return false;
-  if (!root.IsMap()) throw InputError::at(file, line_of(root), "expected sections of keys");
+bool read_sections(const YAML::Node& root, const std::filesystem::path& file, DetectorConfig& config) {
   auto table = entries(config);
   bool volume = false;
   std::map<std::string, int> line;  // of each key the file sets
@@ -258,6 +227,47 @@ bool load_config(const std::filesystem::path& file, DetectorConfig& config) {
     throw InputError::at(file, std::max(line[problem->key], line[problem->other]), problem->what);
   return volume;
 }
+
+
+}  // namespace
+
+std::optional<ConfigProblem> config_problem(const DetectorConfig& config) {
+  DetectorConfig c = config;
+  const auto table = entries(c);
+  for (const Entry& e : table)
+    if (!e.domain.holds(e.number()))
+      return ConfigProblem{e.name(), "", e.name() + ": " + Domain::number_text(e.number()) + " is not " + e.domain.text()};
+  const auto value = [&](const std::string& name) {
+    return std::find_if(table.begin(), table.end(), [&](const Entry& e) { return e.name() == name; })->number();
+  };
+  for (const Order& o : kOrders) {
+    const double a = value(o.first), b = value(o.second);
+    if (o.strict ? !(a < b) : !(a <= b))
+      return ConfigProblem{o.first, o.second,
+                           std::string(o.first) + " (" + Domain::number_text(a) + ") must be " + (o.strict ? "<" : "<=") +
+                               " " + o.second + " (" + Domain::number_text(b) + ")"};
+  }
+  return std::nullopt;
+}
+
+bool load_config(const std::filesystem::path& file, DetectorConfig& config) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::BadFile&) {
+    throw InputError::at(file, 0, "cannot read configuration");
+  } catch (const YAML::Exception& e) {
+    throw InputError::at(file, e.mark.line + 1, e.msg);
+  }
+  if (root.IsNull()) return false;
+  if (!root.IsMap()) throw InputError::at(file, line_of(root), "expected sections of keys");
+  try {
+    return read_sections(root, file, config);
+  } catch (const YAML::Exception& e) {  // a list where a key was expected, a map where a word was
+    throw InputError::at(file, e.mark.line + 1, "unexpected YAML structure (" + e.msg + ")");
+  }
+}
+
 
 std::string config_yaml(const DetectorConfig& config) {
   DetectorConfig c = config;

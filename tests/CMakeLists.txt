@@ -32,12 +32,33 @@ add_executable(thinobs_tests
 )
 target_link_libraries(thinobs_tests PRIVATE thinobs_tools GTest::gtest_main)
 target_compile_definitions(thinobs_tests PRIVATE THINOBS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# The sequences the tests render are kept on disk under a key of the
+# generator's sources (re-configured when one changes). The sanitizer build
+# names the plain build's folder: rendering under AddressSanitizer is a
+# hundred times slower, and the sequences are the same inputs.
+file(GLOB generator_sources ${PROJECT_SOURCE_DIR}/tools/synth/*.cpp ${PROJECT_SOURCE_DIR}/tools/synth/*.hpp
+     ${PROJECT_SOURCE_DIR}/host/io/*.cpp ${PROJECT_SOURCE_DIR}/host/types.hpp)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${generator_sources})
+set(generator_digests "")
+foreach(source ${generator_sources})
+  file(SHA1 ${source} digest)
+  string(APPEND generator_digests ${digest})
+endforeach()
+string(SHA1 generator_key "${generator_digests}")
+set(THINOBS_TEST_SEQUENCES ${CMAKE_BINARY_DIR}/test-tmp/sequences CACHE PATH
+    "where the tests keep the sequences they render (the sanitizer build names the plain build's)")
+target_compile_definitions(thinobs_tests PRIVATE THINOBS_TEST_SEQUENCES="${THINOBS_TEST_SEQUENCES}/${generator_key}")
 thinobs_warnings(thinobs_tests)
 # OpenCL programs and the generated test sequences are kept inside the build
 # tree, never in the user's home or /tmp.
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp ${CMAKE_BINARY_DIR}/pocl-cache)
-gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;TEST_TMPDIR=${CMAKE_BINARY_DIR}/test-tmp/")
+set(test_environment "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;TEST_TMPDIR=${CMAKE_BINARY_DIR}/test-tmp/")
+if(THINOBS_SANITIZE)
+  # Third-party reports only (the file says which); undefined behaviour stops the test with its stack.
+  list(APPEND test_environment "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/lsan.supp"
+       "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
+gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${test_environment}")
 
 add_test(NAME cli_help COMMAND thinobs_cli --help)
 add_test(NAME cli_synth_list COMMAND thinobs_cli synth --list)

@@ -27,12 +27,12 @@ inline std::filesystem::path scratch(const std::string& name) {
 }
 
 // A generated sequence, rendered once and kept on disk for every test process
-// of this build of the test binary (ctest runs each test in its own process).
-// `key` names the options: callers give each setting its own.
+// (ctest runs each test in its own process), under a key of the generator's
+// sources (tests/CMakeLists.txt). `key` names the options: callers give each
+// setting its own.
 inline std::filesystem::path generated(const synth::SynthOptions& o, const std::string& key) {
   namespace fs = std::filesystem;
-  const auto built = fs::last_write_time("/proc/self/exe").time_since_epoch().count();
-  const fs::path cache = fs::path(::testing::TempDir()) / ("thinobs_sequences_" + std::to_string(built));
+  const fs::path cache = THINOBS_TEST_SEQUENCES;
   const fs::path dir = cache / key;
   if (fs::exists(dir)) return dir;
   // Render beside, then rename: a process never sees a half-written sequence.

@@ -2,7 +2,10 @@
 # Sets up thinobs on a Debian 12 machine: installs the Debian packages that are
 # missing, configures and builds (Release), then runs what was asked:
 #   tools/setup.sh demo   build and run `thinobs demo`
-#   tools/setup.sh test   build and run the whole test suite with ctest
+#   tools/setup.sh test   build and run the whole test suite with ctest, then
+#                         the suite again built with clang under AddressSanitizer
+#                         and UndefinedBehaviorSanitizer, with the readers' fuzz
+#                         targets (into build-sanitize/, SANITIZE_BUILD_DIR=...)
 #   tools/setup.sh build  build only
 # The build goes to ./build (override with BUILD_DIR=...).
 set -euo pipefail
@@ -16,6 +19,9 @@ packages=(
   libeigen3-dev libopencv-dev libxsimd-dev libgtest-dev libbenchmark-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
 )
+# The sanitizer build and the fuzz targets (test only): clang, its sanitizer
+# and libFuzzer runtimes, its OpenMP.
+if [ "$what" = test ]; then packages+=(clang-14 libclang-rt-14-dev libomp-14-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -33,7 +39,14 @@ cmake --build "$build" -j "$(nproc)"
 
 case "$what" in
   demo) "$build/thinobs" demo -o thinobs-demo ;;
-  test) ctest --test-dir "$build" -j "$(nproc)" --output-on-failure ;;
+  test)
+    ctest --test-dir "$build" -j "$(nproc)" --output-on-failure
+    sanitize=${SANITIZE_BUILD_DIR:-build-sanitize}
+    CC=clang-14 CXX=clang++-14 cmake -S . -B "$sanitize" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DTHINOBS_SANITIZE=ON -DTHINOBS_FUZZ=ON -DTHINOBS_BUILD_BENCH=OFF -DTHINOBS_TEST_SEQUENCES="$(cd "$build" && pwd)/test-tmp/sequences"
+    cmake --build "$sanitize" -j "$(nproc)"
+    ctest --test-dir "$sanitize" -j "$(nproc)" --output-on-failure
+    ;;
   build) ;;
   *) echo "setup: unknown step '$what' (demo, test or build)" >&2; exit 2 ;;
 esac

@@ -27,6 +27,17 @@ YAML::Node load(const fs::path& file) {
 
 int line_of(const YAML::Node& n) { return n.Mark().line + 1; }
 
+// A reader's body, with yaml-cpp's own errors (a list where a key was
+// expected, a map where a word was) turned into ones that name the file.
+template <class Read>
+auto guarded(const fs::path& file, Read read) {
+  try {
+    return read();
+  } catch (const YAML::Exception& e) {
+    throw InputError::at(file, e.mark.line + 1, "unexpected YAML structure (" + e.msg + ")");
+  }
+}
+
 YAML::Node key(const YAML::Node& root, const char* name, const fs::path& file) {
   YAML::Node n = root[name];
   if (!n) throw InputError::at(file, 0, std::string("missing key '") + name + "'");
@@ -95,74 +106,87 @@ void write_text(const fs::path& file, const std::string& text) {
 }  // namespace
 
 PinholeCamera read_camera(const fs::path& file) {
-  const YAML::Node n = load(file);
-  PinholeCamera c;
-  c.T_BS = transform(n, file);
-  if (n["rate_hz"]) c.rate_hz = number(n["rate_hz"], file, "rate_hz");
-  const auto res = numbers(key(n, "resolution", file), 2, file, "resolution");
-  c.width = static_cast<int>(res[0]);
-  c.height = static_cast<int>(res[1]);
-  if (c.width <= 0 || c.height <= 0) throw InputError::at(file, line_of(n["resolution"]), "resolution must be positive");
-  if (n["camera_model"] && n["camera_model"].as<std::string>() != "pinhole")
-    throw InputError::at(file, line_of(n["camera_model"]), "only camera_model: pinhole is supported");
-  const auto k = numbers(key(n, "intrinsics", file), 4, file, "intrinsics");
-  c.fu = k[0], c.fv = k[1], c.cu = k[2], c.cv = k[3];
-  if (!(c.fu > 0 && c.fv > 0)) throw InputError::at(file, line_of(n["intrinsics"]), "focal lengths must be positive");
-  if (!(c.cu >= 0 && c.cu <= c.width && c.cv >= 0 && c.cv <= c.height))
-    throw InputError::at(file, line_of(n["intrinsics"]),
-                         "the principal point (cu, cv) must lie inside the " + std::to_string(c.width) + "x" +
-                             std::to_string(c.height) + " image");
-  if (n["distortion_model"] && n["distortion_model"].as<std::string>() != "radial-tangential")
-    throw InputError::at(file, line_of(n["distortion_model"]), "only distortion_model: radial-tangential is supported");
-  if (n["distortion_coefficients"]) {
-    const auto d = numbers(n["distortion_coefficients"], 4, file, "distortion_coefficients");
-    for (int i = 0; i < 4; ++i) c.distortion[i] = d[i];
-  }
-  return c;
+  return guarded(file, [&] {
+    const YAML::Node n = load(file);
+    PinholeCamera c;
+    c.T_BS = transform(n, file);
+    if (n["rate_hz"]) c.rate_hz = number(n["rate_hz"], file, "rate_hz");
+    const auto res = numbers(key(n, "resolution", file), 2, file, "resolution");
+    for (double v : res)
+      if (!(v >= 1 && v <= 65536 && v == std::floor(v)))
+        throw InputError::at(file, line_of(n["resolution"]), "resolution must be two whole numbers of pixels, 1 to 65536");
+    c.width = static_cast<int>(res[0]);
+    c.height = static_cast<int>(res[1]);
+    if (n["camera_model"] && n["camera_model"].as<std::string>() != "pinhole")
+      throw InputError::at(file, line_of(n["camera_model"]), "only camera_model: pinhole is supported");
+    const auto k = numbers(key(n, "intrinsics", file), 4, file, "intrinsics");
+    c.fu = k[0], c.fv = k[1], c.cu = k[2], c.cv = k[3];
+    if (!(c.fu > 0 && c.fv > 0)) throw InputError::at(file, line_of(n["intrinsics"]), "focal lengths must be positive");
+    if (!(c.cu >= 0 && c.cu <= c.width && c.cv >= 0 && c.cv <= c.height))
+      throw InputError::at(file, line_of(n["intrinsics"]),
+                           "the principal point (cu, cv) must lie inside the " + std::to_string(c.width) + "x" +
+                               std::to_string(c.height) + " image");
+    if (n["distortion_model"] && n["distortion_model"].as<std::string>() != "radial-tangential")
+      throw InputError::at(file, line_of(n["distortion_model"]), "only distortion_model: radial-tangential is supported");
+    if (n["distortion_coefficients"]) {
+      const auto d = numbers(n["distortion_coefficients"], 4, file, "distortion_coefficients");
+      for (int i = 0; i < 4; ++i) c.distortion[i] = d[i];
+    }
+    return c;
+  });
 }
 
 ImuSensor read_imu(const fs::path& file) {
-  const YAML::Node n = load(file);
-  ImuSensor s;
-  s.T_BS = transform(n, file);
-  if (n["rate_hz"]) s.rate_hz = number(n["rate_hz"], file, "rate_hz");
-  auto opt = [&](const char* name, double& v) {
-    if (n[name]) v = number(n[name], file, name);
-  };
-  opt("gyroscope_noise_density", s.gyroscope_noise_density);
-  opt("gyroscope_random_walk", s.gyroscope_random_walk);
-  opt("accelerometer_noise_density", s.accelerometer_noise_density);
-  opt("accelerometer_random_walk", s.accelerometer_random_walk);
-  return s;
+  return guarded(file, [&] {
+    const YAML::Node n = load(file);
+    ImuSensor s;
+    s.T_BS = transform(n, file);
+    if (n["rate_hz"]) s.rate_hz = number(n["rate_hz"], file, "rate_hz");
+    auto opt = [&](const char* name, double& v) {
+      if (n[name]) v = number(n[name], file, name);
+    };
+    opt("gyroscope_noise_density", s.gyroscope_noise_density);
+    opt("gyroscope_random_walk", s.gyroscope_random_walk);
+    opt("accelerometer_noise_density", s.accelerometer_noise_density);
+    opt("accelerometer_random_walk", s.accelerometer_random_walk);
+    return s;
+  });
 }
 
 SonarRing read_sonar(const fs::path& file) {
-  const YAML::Node n = load(file);
-  SonarRing r;
-  const int count = static_cast<int>(number(key(n, "count", file), file, "count"));
-  r.yaw_deg = numbers(key(n, "yaw_deg", file), 0, file, "yaw_deg");
-  if (count <= 0 || static_cast<int>(r.yaw_deg.size()) != count)
-    throw InputError::at(file, line_of(n["yaw_deg"]), "yaw_deg must list 'count' angles");
-  r.ring_radius = number(key(n, "ring_radius", file), file, "ring_radius");
-  r.height = number(key(n, "height", file), file, "height");
-  r.max_range = number(key(n, "max_range", file), file, "max_range");
-  if (n["rate_hz"]) r.rate_hz = number(n["rate_hz"], file, "rate_hz");
-  if (!(r.max_range > 0)) throw InputError::at(file, line_of(n["max_range"]), "max_range must be positive");
-  return r;
+  return guarded(file, [&] {
+    const YAML::Node n = load(file);
+    SonarRing r;
+    const double listed = number(key(n, "count", file), file, "count");
+    if (!(listed >= 1 && listed <= 256 && listed == std::floor(listed)))
+      throw InputError::at(file, line_of(n["count"]), "count must be a whole number of sonars, 1 to 256");
+    const int count = static_cast<int>(listed);
+    r.yaw_deg = numbers(key(n, "yaw_deg", file), 0, file, "yaw_deg");
+    if (count <= 0 || static_cast<int>(r.yaw_deg.size()) != count)
+      throw InputError::at(file, line_of(n["yaw_deg"]), "yaw_deg must list 'count' angles");
+    r.ring_radius = number(key(n, "ring_radius", file), file, "ring_radius");
+    r.height = number(key(n, "height", file), file, "height");
+    r.max_range = number(key(n, "max_range", file), file, "max_range");
+    if (n["rate_hz"]) r.rate_hz = number(n["rate_hz"], file, "rate_hz");
+    if (!(r.max_range > 0)) throw InputError::at(file, line_of(n["max_range"]), "max_range must be positive");
+    return r;
+  });
 }
 
 Volume read_volume(const fs::path& file) {
-  const YAML::Node n = load(file);
-  Volume v;
-  v.x_min = number(key(n, "x_min", file), file, "x_min");
-  v.x_max = number(key(n, "x_max", file), file, "x_max");
-  v.y_min = number(key(n, "y_min", file), file, "y_min");
-  v.y_max = number(key(n, "y_max", file), file, "y_max");
-  v.z_min = number(key(n, "z_min", file), file, "z_min");
-  v.z_max = number(key(n, "z_max", file), file, "z_max");
-  if (!(v.x_min < v.x_max && v.y_min < v.y_max && v.z_min < v.z_max))
-    throw InputError::at(file, 0, "volume needs x_min < x_max, y_min < y_max and z_min < z_max");
-  return v;
+  return guarded(file, [&] {
+    const YAML::Node n = load(file);
+    Volume v;
+    v.x_min = number(key(n, "x_min", file), file, "x_min");
+    v.x_max = number(key(n, "x_max", file), file, "x_max");
+    v.y_min = number(key(n, "y_min", file), file, "y_min");
+    v.y_max = number(key(n, "y_max", file), file, "y_max");
+    v.z_min = number(key(n, "z_min", file), file, "z_min");
+    v.z_max = number(key(n, "z_max", file), file, "z_max");
+    if (!(v.x_min < v.x_max && v.y_min < v.y_max && v.z_min < v.z_max))
+      throw InputError::at(file, 0, "volume needs x_min < x_max, y_min < y_max and z_min < z_max");
+    return v;
+  });
 }
 
 void write_camera(const fs::path& file, const PinholeCamera& c, const std::string& comment) {

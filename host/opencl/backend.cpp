@@ -266,7 +266,9 @@ class OpenClBackend final : public Backend {
   }
   // The queue is idle here (a stage ends with a blocking read): sum the events' times.
   void settle() {
-    for (auto& [what, e] : pending_) {
+    for (auto& entry : pending_) {
+      const auto& what = entry.first;  // a plain name: C++17 lambdas cannot capture a structured binding
+      auto& e = entry.second;
       const double ms = 1e-6 * static_cast<double>(e.getProfilingInfo<CL_PROFILING_COMMAND_END>() -
                                                    e.getProfilingInfo<CL_PROFILING_COMMAND_START>());
       auto t = std::find_if(times_.begin(), times_.end(), [&](const DeviceTime& d) { return d.what == what; });
