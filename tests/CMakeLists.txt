@@ -29,6 +29,7 @@ add_executable(thinobs_tests
   test_opencl.cpp
   test_allocations.cpp
   test_results.cpp
+  test_environment.cpp
 )
 target_link_libraries(thinobs_tests PRIVATE thinobs_tools GTest::gtest_main)
 target_compile_definitions(thinobs_tests PRIVATE THINOBS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -52,13 +53,27 @@ thinobs_warnings(thinobs_tests)
 # OpenCL programs and the generated test sequences are kept inside the build
 # tree, never in the user's home or /tmp.
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp ${CMAKE_BINARY_DIR}/pocl-cache)
-set(test_environment "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache;TEST_TMPDIR=${CMAKE_BINARY_DIR}/test-tmp/")
+# Where a test's scratch files and PoCL's compiled kernels go, set inside
+# the test process (test_environment.cpp): gtest_discover_tests passes one
+# environment variable whole, and the sanitizer build needs that one.
+target_compile_definitions(thinobs_tests PRIVATE THINOBS_TEST_TMPDIR="${CMAKE_BINARY_DIR}/test-tmp"
+                           THINOBS_POCL_CACHE_DIR="${CMAKE_BINARY_DIR}/pocl-cache")
 if(THINOBS_SANITIZE)
-  # Third-party reports only (the file says which); undefined behaviour stops the test with its stack.
-  list(APPEND test_environment "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/lsan.supp"
-       "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  # Third-party reports only (sanitizers/lsan.supp says which leaks), compiled in.
+  file(READ sanitizers/lsan.supp lsan_suppressions)
+  configure_file(sanitizers/lsan_defaults.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/lsan_defaults.cpp @ONLY)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS sanitizers/lsan.supp)
+  target_sources(thinobs_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/lsan_defaults.cpp)
+  # PoCL compiles kernels with libclang-cpp, which frees with free() what it
+  # got from operator new. Clang 14's AddressSanitizer cannot suppress that
+  # report by library, so the tests that build OpenCL programs run without
+  # the mismatch check; every other test keeps it.
+  gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*OpenCl*:*opencl*")
+  gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "*OpenCl*:*opencl*"
+    PROPERTIES ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0")
+else()
+  gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60)
 endif()
-gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${test_environment}")
 
 add_test(NAME cli_help COMMAND thinobs_cli --help)
 add_test(NAME cli_synth_list COMMAND thinobs_cli synth --list)

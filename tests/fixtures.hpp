@@ -20,7 +20,7 @@ inline RectifiedGeometry vga_geometry() { return synth::CameraRig::ground_robot(
 
 // A fresh empty folder under the test's temporary directory.
 inline std::filesystem::path scratch(const std::string& name) {
-  const auto p = std::filesystem::path(::testing::TempDir()) / ("thinobs_" + name);
+  const auto p = std::filesystem::path(THINOBS_TEST_TMPDIR) / ("thinobs_" + name);
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;

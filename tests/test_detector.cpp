@@ -325,6 +325,22 @@ TEST(Detector, CountsWhatTheStereoSearchGaveEachEdge) {
   EXPECT_GT(second.stereo_propagated.measured, first.stereo_new.measured / 2) << "the depths found again in their intervals";
 }
 
+// The search's work is bounded by the image, never by a calibration value: a
+// baseline of 6,000 km (the rig's bound raised) once made 3 frames take 175 s.
+// Now the row is the limit, and the pair is searched like any other.
+TEST(Detector, AnAbsurdBaselineSearchesNoMoreThanTheRow) {
+  StereoInput in;
+  RectifiedGeometry g;
+  ASSERT_TRUE(aloe_pair(in, g));
+  g.baseline = 6e6;
+  DetectorConfig c;
+  c.max_baseline_m = 1e7;
+  Detector det(c, g);
+  const FrameResult r = det.process(in);
+  EXPECT_EQ(r.stereo_new.total(), static_cast<int>(r.edges.size()));
+  EXPECT_GT(r.stereo_new.measured, 0);
+}
+
 TEST(Detector, RefusesWhatItCannotDo) {
   RectifiedGeometry mono;
   mono.width = 64, mono.height = 48, mono.fx = mono.fy = 50, mono.cx = 31.5, mono.cy = 23.5;

@@ -116,6 +116,7 @@ TEST(Sequence, FramesWithoutAPartnerOrOutOfOrderAreReported) {
   Collect c;
   const Sequence s = Sequence::open(dir, c.reporter());
   EXPECT_EQ(s.frame_count(), 3u);
+  EXPECT_EQ(s.dropped_rows(), 2) << "the row back in time and the frame without a partner";
   ASSERT_EQ(c.messages.size(), 2u);
   EXPECT_NE(c.messages[0].find("not after"), std::string::npos) << c.messages[0];
   EXPECT_NE(c.messages[1].find("no cam1 image"), std::string::npos) << c.messages[1];
