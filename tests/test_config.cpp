@@ -102,6 +102,7 @@ TEST(Config, ValuesOutsideTheirDomainStopWithFileLineAndKey) {
   says("mapping:\n  max_rho: 4\n  min_rho: 5\n", "bad.yaml:3: mapping.min_rho (5) must be < mapping.max_rho (4)");
   says("threshold:\n  min_high: 20\n  max_high: 10\n", "bad.yaml:3: threshold.min_high (20) must be <= threshold.max_high (10)");
   says("mapping:\n  temporal_long_frames: 2\n", "mapping.temporal_frames (4) must be <= mapping.temporal_long_frames (2)");
+  says("mode: {a: 1}\n", "bad.yaml:1: unexpected YAML structure");
   says("mapping:\n  stereo_min_depth_m: 20\n", "bad.yaml:2: mapping.stereo_min_depth_m (20) must be <= volume.z_max (1.5)");
 }
 

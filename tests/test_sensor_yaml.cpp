@@ -110,3 +110,20 @@ TEST(SensorYaml, NonFiniteAndImplausibleValuesAreNamed) {
        "cam.yaml:6: the principal point (cu, cv) must lie inside the 752x480 image");
   says(tbs + "resolution: [752, 480]\nintrinsics: [458, 457, 367, -248]\n", "principal point");
 }
+
+// What the fuzz targets found: yaml-cpp's own errors escaped the readers
+// (naming no file), and a huge count was cast to int.
+TEST(SensorYaml, AnUnexpectedStructureOrAHugeCountIsNamed) {
+  const auto dir = test::scratch("yaml_structure");
+  test::write_file(dir / "scalar.yaml", "T_BS: 5\nresolution: [752, 480]\nintrinsics: [458, 457, 367, 248]\n");
+  EXPECT_NE(error_of(dir / "scalar.yaml", [&] { yaml::read_camera(dir / "scalar.yaml"); }).find("scalar.yaml:"),
+            std::string::npos);
+  test::write_file(dir / "model.yaml", "T_BS:\n  data: [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]\nresolution: [752, 480]\n"
+                                       "camera_model: {a: 1}\nintrinsics: [458, 457, 367, 248]\n");
+  EXPECT_NE(error_of(dir / "model.yaml", [&] { yaml::read_camera(dir / "model.yaml"); }).find("model.yaml:"),
+            std::string::npos);
+  test::write_file(dir / "sonar.yaml", "count: 8e11\nyaw_deg: [0]\nring_radius: 0.1\nheight: 0.3\nmax_range: 5\n");
+  EXPECT_NE(error_of(dir / "sonar.yaml", [&] { yaml::read_sonar(dir / "sonar.yaml"); })
+                .find("sonar.yaml:1: count must be a whole number of sonars"),
+            std::string::npos);
+}
