@@ -25,10 +25,10 @@ struct VisionCheckParams {
   int min_edges = 1000;          // per 640x480 frame, scaled with the area; the bare white_wall has 4,000 and more
 };
 
-// dark, saturated or none, from the image alone (every 4th pixel of every 4th row: a count, not a picture).
+// dark, saturated or none, from the image alone (every 4th pixel of every 4th row).
 Blindness clipped_image(const cv::Mat1b& image, const VisionCheckParams& p);
 
-// Whether `image` repeats `previous` (same size, mean |difference| under frozen_mean_diff).
+// Whether `image` repeats `previous` (same size, mean |difference| over every 4th row under frozen_mean_diff).
 bool same_image(const cv::Mat1b& image, const cv::Mat1b& previous, const VisionCheckParams& p);
 
 }  // namespace thinobs
