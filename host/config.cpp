@@ -64,14 +64,19 @@ struct Order {
   bool strict;
 };
 const Order kOrders[] = {
-    {"edges.low_threshold", "edges.high_threshold", false}, {"threshold.min_high", "threshold.max_high", false},
-    {"threshold.min_gain", "threshold.gain", false},        {"mapping.min_rho", "mapping.max_rho", true},
+    {"edges.low_threshold", "edges.high_threshold", false},
+    {"threshold.min_high", "threshold.max_high", false},
+    {"threshold.min_gain", "threshold.gain", false},
+    {"mapping.min_rho", "mapping.max_rho", true},
     {"mapping.temporal_frames", "mapping.temporal_long_frames", false},
     {"mono.temporal_frames", "mono.temporal_long_frames", false},
-    {"labels.cnt_l", "labels.cnt_h", false},                {"rig.min_baseline_m", "rig.max_baseline_m", true},     {"vision.dark_level", "vision.bright_level", true},
-    // A stereo search that starts beyond S's far end sees nothing of S.
-    {"mapping.stereo_min_depth_m", "volume.z_max", false},                {"volume.x_min", "volume.x_max", true},
-    {"volume.y_min", "volume.y_max", true},                 {"volume.z_min", "volume.z_max", true},
+    {"labels.cnt_l", "labels.cnt_h", false},
+    {"rig.min_baseline_m", "rig.max_baseline_m", true},
+    {"vision.dark_level", "vision.bright_level", true},
+    {"mapping.stereo_min_depth_m", "volume.z_max", false},  // a stereo search from beyond S's far end sees none of S
+    {"volume.x_min", "volume.x_max", true},
+    {"volume.y_min", "volume.y_max", true},
+    {"volume.z_min", "volume.z_max", true},
 };
 
 std::vector<Entry> entries(DetectorConfig& c) {

@@ -186,7 +186,7 @@ struct FrameResult {
   bool tracking_lost = false;
   // The tracked step disagreed with the odometry's (TrackerParams::prior_disagreement).
   // Only a flag: the two cannot tell which of them failed, and with wheels
-  // that slipped the tracked step is the better one (docs/DETECTOR.md step 3).
+  // that slipped the tracked step is the better one (docs/DETECTOR.md, "Frames that cannot support detection").
   bool tracking_unreliable = false;
   // Whether the frame could support detection (host/vision_check.hpp). A
   // frozen frame is not used at all: no edges, only the sonars' alarm, and the
