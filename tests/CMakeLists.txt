@@ -59,7 +59,8 @@ file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp ${CMAKE_BINARY_DIR}/pocl-cache)
 target_compile_definitions(thinobs_tests PRIVATE THINOBS_TEST_TMPDIR="${CMAKE_BINARY_DIR}/test-tmp"
                            THINOBS_POCL_CACHE_DIR="${CMAKE_BINARY_DIR}/pocl-cache")
 if(THINOBS_SANITIZE)
-  # Third-party reports only (sanitizers/lsan.supp says which leaks), compiled in.
+  # Every test of the suite, labelled `sanitize`. Third-party reports only
+  # (sanitizers/lsan.supp says which leaks), compiled in.
   file(READ sanitizers/lsan.supp lsan_suppressions)
   configure_file(sanitizers/lsan_defaults.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/lsan_defaults.cpp @ONLY)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS sanitizers/lsan.supp)
@@ -68,9 +69,9 @@ if(THINOBS_SANITIZE)
   # got from operator new. Clang 14's AddressSanitizer cannot suppress that
   # report by library, so the tests that build OpenCL programs run without
   # the mismatch check; every other test keeps it.
-  gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*OpenCl*:*opencl*")
+  gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*OpenCl*:*opencl*" PROPERTIES LABELS sanitize)
   gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "*OpenCl*:*opencl*"
-    PROPERTIES ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0")
+    PROPERTIES ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0" LABELS sanitize)
 else()
   gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60)
 endif()
