@@ -385,8 +385,8 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   if (frame.left.cols != geometry_.width || frame.left.rows != geometry_.height)
     throw std::invalid_argument("frame size differs from the geometry's");
   // A frozen camera repeats its last image while the robot moves: nothing in
-  // it is new, and matched as new it let the motion drift 41 %. It is not
-  // used; only the sonars watch. Without odometry or gyro it cannot be told
+  // it is new, and matched as new it pulls the tracked motion toward
+  // standing still. It is not used; only the sonars watch. Without odometry or gyro it cannot be told
   // from standing still.
   if (have_previous_ && frame.prior && moved(*frame.prior) && same_image(frame.left, previous_left_, config_.vision)) {
     r.blind = Blindness::frozen;

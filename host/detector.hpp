@@ -47,8 +47,8 @@ struct DetectorConfig {
   // an edge with a depth around it, within the same bounds.
   double stereo_min_depth_m = 0;
   // m: a stereo rig's baseline must lie within these (rig_problem). Outside,
-  // the calibration is most likely in millimetres or off by a sign: 60 m gave
-  // no alarm at all. A rig wider or narrower than these sets its own.
+  // the calibration is most likely in millimetres, and every depth is off by
+  // as much. A rig wider or narrower than these sets its own.
   double min_baseline_m = 0.01, max_baseline_m = 2.0;
   double stereo_sigma_px = 0.5;          // disparity noise of one clean stereo match [px]
   // Stereo: for a steep edge (its normal within 45 degrees of the row) the

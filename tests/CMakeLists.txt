@@ -35,8 +35,8 @@ target_link_libraries(thinobs_tests PRIVATE thinobs_tools GTest::gtest_main)
 target_compile_definitions(thinobs_tests PRIVATE THINOBS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # The sequences the tests render are kept on disk under a key of the
 # generator's sources (re-configured when one changes). The sanitizer build
-# names the plain build's folder: rendering under AddressSanitizer is a
-# hundred times slower, and the sequences are the same inputs.
+# names the plain build's folder: under AddressSanitizer rendering takes
+# minutes where it took seconds, and the sequences are the same inputs.
 file(GLOB generator_sources ${PROJECT_SOURCE_DIR}/tools/synth/*.cpp ${PROJECT_SOURCE_DIR}/tools/synth/*.hpp
      ${PROJECT_SOURCE_DIR}/host/io/*.cpp ${PROJECT_SOURCE_DIR}/host/types.hpp)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${generator_sources})
@@ -58,6 +58,7 @@ file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp ${CMAKE_BINARY_DIR}/pocl-cache)
 # environment variable whole, and the sanitizer build needs that one.
 target_compile_definitions(thinobs_tests PRIVATE THINOBS_TEST_TMPDIR="${CMAKE_BINARY_DIR}/test-tmp"
                            THINOBS_POCL_CACHE_DIR="${CMAKE_BINARY_DIR}/pocl-cache")
+# A test that hangs fails after 15 minutes (the longest takes about one).
 if(THINOBS_SANITIZE)
   # Every test of the suite, labelled `sanitize`. Third-party reports only
   # (sanitizers/lsan.supp says which leaks), compiled in.
@@ -69,11 +70,11 @@ if(THINOBS_SANITIZE)
   # got from operator new. Clang 14's AddressSanitizer cannot suppress that
   # report by library, so the tests that build OpenCL programs run without
   # the mismatch check; every other test keeps it.
-  gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*OpenCl*:*opencl*" PROPERTIES LABELS sanitize)
+  gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-*OpenCl*:*opencl*" PROPERTIES LABELS sanitize TIMEOUT 900)
   gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "*OpenCl*:*opencl*"
-    PROPERTIES ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0" LABELS sanitize)
+    PROPERTIES ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0" LABELS sanitize TIMEOUT 900)
 else()
-  gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endif()
 
 add_test(NAME cli_help COMMAND thinobs_cli --help)

@@ -5,6 +5,22 @@
 
 using namespace thinobs;
 
+namespace {
+
+// What load_config says of `text` written to `file` ("accepted" when it takes it).
+std::string load_error(const std::filesystem::path& file, const std::string& text) {
+  test::write_file(file, text);
+  DetectorConfig c;
+  try {
+    load_config(file, c);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+}  // namespace
+
 TEST(Config, DefaultsWrittenOutReadBackTheSame) {
   const auto dir = test::scratch("config_roundtrip");
   DetectorConfig c;
@@ -30,16 +46,7 @@ TEST(Config, ASubsetChangesOnlyItsKeys) {
 
 TEST(Config, MistakesStopWithFileAndLine) {
   const auto dir = test::scratch("config_bad");
-  const auto error_of = [&](const std::string& text) {
-    test::write_file(dir / "bad.yaml", text);
-    DetectorConfig c;
-    try {
-      load_config(dir / "bad.yaml", c);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
+  const auto error_of = [&](const std::string& text) { return load_error(dir / "bad.yaml", text); };
   EXPECT_NE(error_of("labels:\n  sigma_thh: 1\n").find("bad.yaml:2: unknown parameter labels.sigma_thh"), std::string::npos);
   EXPECT_NE(error_of("labels:\n  t_th: two\n").find("bad.yaml:2"), std::string::npos);
   EXPECT_NE(error_of("lables:\n  t_th: 2\n").find("bad.yaml:1"), std::string::npos);
@@ -75,16 +82,7 @@ TEST(Config, TheBackendAndItsDeviceAreRead) {
 // wrong or crash stops before any work, naming file:line and the key.
 TEST(Config, ValuesOutsideTheirDomainStopWithFileLineAndKey) {
   const auto dir = test::scratch("config_domain");
-  const auto error_of = [&](const std::string& text) {
-    test::write_file(dir / "bad.yaml", text);
-    DetectorConfig c;
-    try {
-      load_config(dir / "bad.yaml", c);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
+  const auto error_of = [&](const std::string& text) { return load_error(dir / "bad.yaml", text); };
   const auto says = [&](const std::string& text, const std::string& message) {
     const std::string e = error_of(text);
     EXPECT_NE(e.find(message), std::string::npos) << text << " gave: " << e;

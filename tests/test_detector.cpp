@@ -326,8 +326,8 @@ TEST(Detector, CountsWhatTheStereoSearchGaveEachEdge) {
 }
 
 // The search's work is bounded by the image, never by a calibration value: a
-// baseline of 6,000 km (the rig's bound raised) once made 3 frames take 175 s.
-// Now the row is the limit, and the pair is searched like any other.
+// baseline of 6,000 km (the rig's bound raised) once hung the search (issue
+// 29). The row is the limit, and the pair is searched like any other.
 TEST(Detector, AnAbsurdBaselineSearchesNoMoreThanTheRow) {
   StereoInput in;
   RectifiedGeometry g;

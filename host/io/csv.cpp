@@ -24,15 +24,23 @@ const std::string& field(const Row& row, int column, const fs::path& file) {
   return row.fields[column];
 }
 
+// A measurement's field: NaN is no measurement (sonar's "no echo" is read with to_double).
+double finite(const Row& r, int c, const fs::path& f) {
+  const double v = to_double(r, c, f);
+  if (!std::isfinite(v))
+    throw InputError::at(f, r.line, "column " + std::to_string(c + 1) + ": '" + r.fields[c] + "' is not a finite number");
+  return v;
+}
+
 Eigen::Quaterniond quaternion_wxyz(const Row& r, int c, const fs::path& f) {
-  Eigen::Quaterniond q(to_double(r, c, f), to_double(r, c + 1, f), to_double(r, c + 2, f), to_double(r, c + 3, f));
+  Eigen::Quaterniond q(finite(r, c, f), finite(r, c + 1, f), finite(r, c + 2, f), finite(r, c + 3, f));
   const double n = q.norm();
   if (!(n > 0.5 && n < 1.5)) throw InputError::at(f, r.line, "quaternion is not of unit length");
   return q.normalized();
 }
 
 Eigen::Vector3d vec3(const Row& r, int c, const fs::path& f) {
-  return {to_double(r, c, f), to_double(r, c + 1, f), to_double(r, c + 2, f)};
+  return {finite(r, c, f), finite(r, c + 1, f), finite(r, c + 2, f)};
 }
 
 Eigen::Isometry3d pose(const Row& r, int c, const fs::path& f) {
@@ -113,15 +121,6 @@ std::string Writer::number(double v) {
 
 namespace {
 
-double finite(const Row& r, int c, const fs::path& f) {
-  const double v = to_double(r, c, f);
-  if (!std::isfinite(v))
-    throw InputError::at(f, r.line, "column " + std::to_string(c + 1) + ": '" + r.fields[c] + "' is not a finite number");
-  return v;
-}
-
-Eigen::Vector3d finite3(const Row& r, int c, const fs::path& f) { return {finite(r, c, f), finite(r, c + 1, f), finite(r, c + 2, f)}; }
-
 // Every row through `parse` (Row -> a sample with a timestamp t). A row it
 // refuses (wrong column count, a field that is no number, a value out of
 // range, a NaN where a measurement must be) is reported by file:line and
@@ -149,27 +148,22 @@ auto parse_rows(const fs::path& file, int columns, const Reporter& report, Parse
   return out;
 }
 
-Eigen::Isometry3d finite_pose(const Row& r, int c, const fs::path& f) {
-  for (int k = c; k < c + 7; ++k) finite(r, k, f);
-  return pose(r, c, f);
-}
-
 }  // namespace
 
 std::vector<ImuSample> read_imu(const fs::path& file, const Reporter& report) {
   return parse_rows(file, 7, report, [&](const Row& r) {
-    return ImuSample{to_int64(r, 0, file), finite3(r, 1, file), finite3(r, 4, file)};
+    return ImuSample{to_int64(r, 0, file), vec3(r, 1, file), vec3(r, 4, file)};
   });
 }
 
 std::vector<PoseSample> read_poses(const fs::path& file, const Reporter& report) {
-  return parse_rows(file, 8, report, [&](const Row& r) { return PoseSample{to_int64(r, 0, file), finite_pose(r, 1, file)}; });
+  return parse_rows(file, 8, report, [&](const Row& r) { return PoseSample{to_int64(r, 0, file), pose(r, 1, file)}; });
 }
 
 std::vector<GroundTruthState> read_ground_truth(const fs::path& file, const Reporter& report) {
   return parse_rows(file, 17, report, [&](const Row& r) {
-    return GroundTruthState{to_int64(r, 0, file), finite_pose(r, 1, file), finite3(r, 8, file), finite3(r, 11, file),
-                            finite3(r, 14, file)};
+    return GroundTruthState{to_int64(r, 0, file), pose(r, 1, file), vec3(r, 8, file), vec3(r, 11, file),
+                            vec3(r, 14, file)};
   });
 }
 
