@@ -3,7 +3,7 @@
 # a #line so that a device's build log names the file and line. CMake reruns
 # when a kernel changes.
 function(thinobs_embed_kernels out_cpp)
-  set(files host/stage_formulas.h kernels/types.h kernels/edges.cl kernels/distance.cl kernels/search.cl)
+  set(files stages/formulas.h kernels/types.h kernels/edges.cl kernels/distance.cl kernels/search.cl)
   set(THINOBS_KERNEL_SOURCE "")
   foreach(f IN LISTS files)
     file(READ ${PROJECT_SOURCE_DIR}/${f} text)

@@ -1,5 +1,5 @@
 # THINOBS_SANITIZE: AddressSanitizer and UndefinedBehaviorSanitizer over all
-# of the project's code (tools/setup.sh test builds the suite a second time
+# of the project's code (tools/scripts/setup.sh test builds the suite a second time
 # so, with clang, in build-sanitize/). THINOBS_FUZZ: libFuzzer targets of the
 # readers (tests/fuzz/), which need clang; every other target is built with
 # coverage for them too.

@@ -1,10 +1,9 @@
 // Stage 2, distance (ref/distance.cpp is the meaning): the Euclidean distance
 // transform up to a reach R, with the nearest edge, in integers.
-#define FAR_SQUARED (1 << 29)  // ref::kFarSquared: no edge within R in this column
 
 // Phase 1, one work-item a column (PIXELS_PER_ITEM adjacent columns, on
 // lanes): the nearest edge in the column (the upper one on a tie), its
-// squared distance (FAR_SQUARED beyond R) and its index in the edge list, so
+// squared distance (THINOBS_FAR_SQUARED beyond R) and its index in the edge list, so
 // that phase 2 picks it up with the distance and needs no lookup of its own.
 // col_row is the downward sweep's scratch. col_sq and col_edge have rows of
 // `pitch` values: PIXELS_PER_ITEM of padding (no edge) left of the image's
@@ -25,7 +24,7 @@ static inline void nearest_in_column(__global const uchar* mask, __global const 
     if (mask[y * W + x]) below = y;
     int row = col_row[y * W + x];
     if (below >= 0 && (row < 0 || below - y < y - row)) row = below;
-    col_sq[COLUMN(x, y)] = row < 0 || (y - row) * (y - row) > R2 ? FAR_SQUARED : (y - row) * (y - row);
+    col_sq[COLUMN(x, y)] = row < 0 || (y - row) * (y - row) > R2 ? THINOBS_FAR_SQUARED : (y - row) * (y - row);
     col_edge[COLUMN(x, y)] = row < 0 ? -1 : index[row * W + x];
   }
 }
@@ -34,7 +33,7 @@ static inline void no_edge_in_columns(int from, int to, int H, int pitch, __glob
                                       __global int* col_edge) {
   for (int y = 0; y < H; ++y)
     for (int x = from; x < to; ++x) {
-      col_sq[COLUMN(x, y)] = FAR_SQUARED;
+      col_sq[COLUMN(x, y)] = THINOBS_FAR_SQUARED;
       col_edge[COLUMN(x, y)] = -1;
     }
 }
@@ -67,7 +66,7 @@ __kernel void distance_columns(__global const uchar* mask, __global const int* i
       row = select(row, below, take);
       STORE_V(intV, select(vloadV(0, col_edge + COLUMN(x0, y)), below_edge, take), col_edge, COLUMN(x0, y));
       const intV d = (intV)(y) - row;
-      STORE_V(intV, select(d * d, (intV)(FAR_SQUARED), (row < 0) | (d * d > R2)), col_sq, COLUMN(x0, y));
+      STORE_V(intV, select(d * d, (intV)(THINOBS_FAR_SQUARED), (row < 0) | (d * d > R2)), col_sq, COLUMN(x0, y));
     }
     return;
   }
@@ -81,7 +80,7 @@ __kernel void distance_columns(__global const uchar* mask, __global const int* i
 // and -1 beyond R.
 static inline void nearest_in_window(__global const int* col_sq, __global const int* col_edge, int W, int R,
                                      int pitch, int x, int y, __global int* squared, __global int* nearest) {
-  int best = FAR_SQUARED, arg = -1;
+  int best = THINOBS_FAR_SQUARED, arg = -1;
   const int lo = max(0, x - R), hi = min(W - 1, x + R);
   for (int i = lo; i <= hi; ++i) {
     const int v = (x - i) * (x - i) + col_sq[COLUMN(i, y)];
@@ -104,7 +103,7 @@ __kernel void distance_rows(__global const int* col_sq, __global const int* col_
     // The same columns in the same order for every lane: i = x - R ... x + R;
     // a column outside the image is as far as one without an edge (the
     // padding's), and offsets where every lane's is outside are left out.
-    intV best = (intV)(FAR_SQUARED), edge = (intV)(-1);
+    intV best = (intV)(THINOBS_FAR_SQUARED), edge = (intV)(-1);
     for (int o = max(-R, 1 - PIXELS_PER_ITEM - x0); o <= min(R, W - 1 - x0); ++o) {
       const intV v = (intV)(o * o) + vloadV(0, col_sq + COLUMN(x0 + o, y));
       const intV better = v < best;

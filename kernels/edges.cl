@@ -217,7 +217,7 @@ static inline void blur_gradient(__global const ushort* b0, int W, int H, int x,
   *gy = (int)b0[clamp_index(y + 1, H) * W + x] - (int)b0[clamp_index(y - 1, H) * W + x];
 }
 
-// Thin structures' flanks (host/stage_formulas.h, ref/edges.cpp): after
+// Thin structures' flanks (stages/formulas.h, ref/edges.cpp): after
 // classify, a crossing whose boosted strength would raise its level, and
 // whose first crossing along its gradient line either way is its other
 // flank, takes the boosted level. Each work-item writes its own pixels only.
@@ -436,7 +436,7 @@ static inline int edges_before_row(__global const int* row_edges, int y) {
 }
 
 // One edge of the list at (x, y), number n: the subpixel crossing
-// (host/stage_formulas.h) and the finer blur's gradient in grey levels / px.
+// (stages/formulas.h) and the finer blur's gradient in grey levels / px.
 static inline ALWAYS_INLINE void list_edge(__global const ushort* b0, __global const ushort* b1, int W, int row,
                                            int up, int down, int x, int y, float gradient_scale, int n,
                                            __global int* index, __global EdgePixel* edges) {

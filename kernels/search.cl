@@ -1,6 +1,6 @@
 // Stage 3, search (ref/search.cpp is the meaning): one work-item a request
 // walks its segment at unit steps, each pixel once, and summarises the edges
-// on it that pass the candidate check (host/stage_formulas.h). On a CPU
+// on it that pass the candidate check (stages/formulas.h). On a CPU
 // (PIXELS_PER_ITEM > 1) the steps are taken a vector at a time: positions,
 // rounding, bounds and repeats on lanes, the candidates then in step order.
 // A stereo request along a row, into a map whose edge list is in raster
@@ -154,7 +154,7 @@ __kernel void search_segments(__global const int* index, __global const uint* bi
   const int on_row = r.dir_y == 0.0f && (r.dir_x == 1.0f || r.dir_x == -1.0f);
   const int rows = steps > 0 ? (on_row ? 1 + 2 * row_band : 1) : 0;
   for (int j = 0; j < rows; ++j) {
-    SearchRequest w = r;  /* the band's row j: 0, -1, +1, -2, +2, ... (host/stages.hpp's band_row_offset) */
+    SearchRequest w = r;  /* the band's row j: 0, -1, +1, -2, +2, ... (stages/stages.hpp's band_row_offset) */
     w.origin_y += (float)(j % 2 ? -(j + 1) / 2 : j / 2);
     if (!(raster_order && along_row(&target, edges, W, H, &w, &r, steps, ratio2, cos_max2, &s)))
       walk(&target, edges, W, H, &w, &r, steps, ratio2, cos_max2, &s);

@@ -1,8 +1,8 @@
 // OpenCL C, not C++: the declarations the kernels share (the build puts it
-// after host/stage_formulas.h and before the stages).
-// The data the kernels share with the host: the layouts of host/stages.hpp's
+// after stages/formulas.h and before the stages).
+// The data the kernels share with the host: the layouts of stages/stages.hpp's
 // EdgePixel, SearchRequest and SearchResult, and of the OpenCL backend's
-// EdgeStatus (all 4-byte fields, no padding; host/opencl/backend.cpp
+// EdgeStatus (all 4-byte fields, no padding; kernels/backend.cpp
 // asserts the sizes and offsets on its side).
 typedef struct {
   int x, y;

@@ -1,5 +1,5 @@
 // The reference backend: the stages of ref/ behind the Backend interface.
-#include "host/backend.hpp"
+#include "stages/backend.hpp"
 #include "ref/distance.hpp"
 #include "ref/edges.hpp"
 #include "ref/search.hpp"

@@ -3,13 +3,10 @@
 // map up to DistanceParams::max_px, with the index of the nearest edge, in
 // integers and with one tie rule, so that every backend that follows the
 // same steps gets the same distances and the same nearest edge.
-#include "host/stages.hpp"
+#include "stages/candidates.hpp"
 
 namespace thinobs::ref {
 
 void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out);
-
-// "No edge near enough in this column": large, yet sums stay in 32 bits.
-constexpr int kFarSquared = 1 << 29;
 
 }  // namespace thinobs::ref

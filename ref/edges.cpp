@@ -59,7 +59,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) {
       gy(y, x) = int(b0(clamp(y + 1, 0, H - 1), x)) - int(b0(clamp(y - 1, 0, H - 1), x));
     }
   // A thin structure's flank: the first crossing along its gradient line,
-  // either way, is its other flank (host/stage_formulas.h).
+  // either way, is its other flank (stages/formulas.h).
   const auto flank = [&](int x, int y) {
     return formulas::line_flank(
         x, y, W, H, [&](int u, int v) { return crossing(v, u) != 0; },

@@ -1,6 +1,6 @@
 #pragma once
 // Reference stage 1, edges: what the stage means, written to be read.
-#include "host/stages.hpp"
+#include "stages/stages.hpp"
 
 namespace thinobs::ref {
 

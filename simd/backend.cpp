@@ -1,18 +1,21 @@
-// The SIMD backend: the stages of simd/ behind the Backend interface, with
-// the buffers they keep from frame to frame.
-#include "host/backend.hpp"
+// The SIMD backend of one instruction set (simd/isa.hpp): the stages of
+// simd/ behind the Backend interface, with the buffers they keep from frame
+// to frame.
 #include "simd/distance.hpp"
 #include "simd/edges.hpp"
 #include "simd/lanes.hpp"
 #include "simd/search.hpp"
+#include "stages/backend.hpp"
 
-namespace thinobs {
+namespace thinobs::simd {
+inline namespace THINOBS_SIMD_ISA {
 
 namespace {
 
 class SimdBackend final : public Backend {
  public:
   std::string name() const override { return "simd"; }
+  std::string device() const override { return std::string("cpu (") + instruction_set() + ")"; }
   void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out) override {
     simd::edges(grey, plan, out, edges_);
     out.host_pixels = true;
@@ -34,6 +37,7 @@ class SimdBackend final : public Backend {
 
 }  // namespace
 
-std::unique_ptr<Backend> make_simd_backend() { return std::make_unique<SimdBackend>(); }
+std::unique_ptr<Backend> make_backend() { return std::make_unique<SimdBackend>(); }
 
-}  // namespace thinobs
+}  // namespace THINOBS_SIMD_ISA
+}  // namespace thinobs::simd

@@ -1,14 +1,15 @@
 #include "simd/distance.hpp"
 
-#include <omp.h>
+#include "stages/threads.hpp"
 
 #include <algorithm>
 #include <climits>
 
-#include "ref/distance.hpp"
+#include "stages/candidates.hpp"
 #include "simd/lanes.hpp"
 
 namespace thinobs::simd {
+inline namespace THINOBS_SIMD_ISA {
 
 namespace {
 
@@ -54,7 +55,7 @@ void column_pass(const EdgeMap& edges, DistanceStrip& strip, int R, int y0, int 
       row = select((below >= V(0)) && ((row < V(0)) || (below - yy < yy - row)), below, row);
       store(row_of + x, row);
       const V d2 = (yy - row) * (yy - row);
-      store(sq + x, select((row < V(0)) || (d2 > V(R2)), V(ref::kFarSquared), d2));
+      store(sq + x, select((row < V(0)) || (d2 > V(R2)), V(kFarSquared), d2));
     }
   }
 }
@@ -108,11 +109,11 @@ void window_minima(const std::int32_t* col_sq, int W, int R, const WindowKeys& k
     }
     return;
   }
-  std::fill(G - R, G, ref::kFarSquared);
-  std::fill(G + W, G + W + kLanes + R, ref::kFarSquared);
+  std::fill(G - R, G, kFarSquared);
+  std::fill(G + W, G + W + kLanes + R, kFarSquared);
   std::copy(col_sq, col_sq + W, G);
   for (int x = 0; x < W; x += kLanes) {
-    Lanes b(ref::kFarSquared), a(-1);
+    Lanes b(kFarSquared), a(-1);
     const Lanes xs = Lanes(x) + lanes;
     for (int d = -R; d <= R; ++d) {
       const Lanes v = Lanes(d * d) + Lanes::load_unaligned(G + x + d);
@@ -154,7 +155,7 @@ void nearest_edges(const EdgeMap& edges, const std::int32_t* col_row, const Dist
 void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out, DistanceWorkspace& ws) {
   const int W = edges.mask.cols, H = edges.mask.rows;
   const int R = std::max(0, params.max_px), R2 = R * R;
-  const int threads = omp_get_max_threads();
+  const int threads = max_threads();
   if (ws.width != W || ws.height != H || ws.radius != R || static_cast<int>(ws.strip.size()) != threads) {
     ws.width = W, ws.height = H, ws.radius = R;
     const std::size_t strip = static_cast<std::size_t>(W) * kStripRows;
@@ -175,7 +176,7 @@ void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField&
   const Lanes lanes = lane_numbers();
 #pragma omp parallel for schedule(static)
   for (int s = 0; s < strips; ++s) {
-    DistanceStrip& strip = ws.strip[omp_get_thread_num()].value;
+    DistanceStrip& strip = ws.strip[thread_number()].value;
     const int y0 = s * kStripRows, y1 = std::min(H, y0 + kStripRows);
     // Phase 1: lane groups of columns; the last few columns (W not a multiple of the lanes) one at a time.
     column_pass<Lanes>(
@@ -196,4 +197,5 @@ void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField&
   }
 }
 
+}  // namespace THINOBS_SIMD_ISA
 }  // namespace thinobs::simd

@@ -6,10 +6,12 @@
 // reference, tie rule included.
 #include <vector>
 
-#include "host/stages.hpp"
+#include "stages/stages.hpp"
 #include "simd/per_thread.hpp"
+#include "simd/isa.hpp"
 
 namespace thinobs::simd {
+inline namespace THINOBS_SIMD_ISA {
 
 // One thread's buffers for a strip of rows: phase 1's nearest edge row and
 // squared distance per pixel of the strip, its running rows per column; phase
@@ -27,4 +29,5 @@ struct DistanceWorkspace {
 
 void distance(const EdgeMap& edges, const DistanceParams& params, DistanceField& out, DistanceWorkspace& ws);
 
+}  // namespace THINOBS_SIMD_ISA
 }  // namespace thinobs::simd

@@ -1,12 +1,13 @@
 #include "simd/edges.hpp"
 
-#include <omp.h>
+#include "stages/threads.hpp"
 
 #include <algorithm>
 
 #include "simd/lanes.hpp"
 
 namespace thinobs::simd {
+inline namespace THINOBS_SIMD_ISA {
 
 namespace {
 
@@ -76,13 +77,13 @@ V level_of(V d, V left, V right, V up, V down, V gx, V gy, V high, V low, V boos
   const auto crossing = crosses(left, false) || crosses(right, true) || crosses(up, false) || crosses(down, true);
   const V m2 = gx * gx + gy * gy;
   // 4 marks a crossing, whatever its level (0, 1 or 2) below; 8 one that a
-  // thin structure's boost could raise (host/stage_formulas.h).
+  // thin structure's boost could raise (stages/formulas.h).
   const V level = select(m2 >= high, V(2), select(m2 >= low, V(1), zero));
   const V raisable = select(!(m2 >= high) && m2 * V(THINOBS_LINE_BOOST_SQ) >= low && m2 >= boost_floor, V(8), zero);
   return select(crossing, V(4) + level + raisable, zero);
 }
 
-// The flank test (host/stage_formulas.h) at crossing (x, y) over the
+// The flank test (stages/formulas.h) at crossing (x, y) over the
 // image's crossing marks and the gradients kept beside them.
 bool line_flank(int x, int y, int W, int H, const std::uint8_t* crossing, const std::int16_t* grad_x,
                 const std::int16_t* grad_y) {
@@ -98,7 +99,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
   out.device_tag = 0;  // made here, on no device
   const int W = grey.cols, H = grey.rows, S = W + 2;
   const int r0 = static_cast<int>(plan.taps0.size()) / 2, r1 = static_cast<int>(plan.taps1.size()) / 2, rmax = std::max(r0, r1);
-  const int threads = omp_get_max_threads();
+  const int threads = max_threads();
   if (ws.width != W || ws.height != H || static_cast<int>(ws.padded.size()) != threads) {
     ws.width = W, ws.height = H;
     const std::size_t n = static_cast<std::size_t>(W) * H;
@@ -119,7 +120,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
   // 1. Row passes of both blurs.
 #pragma omp parallel for schedule(static)
   for (int y = 0; y < H; ++y) {
-    std::int32_t* pad = ws.padded[omp_get_thread_num()].value.data();
+    std::int32_t* pad = ws.padded[thread_number()].value.data();
     const std::uint8_t* g = grey.ptr<std::uint8_t>(y);
     // Interior and borders apart: one loop with the clamp inside does not vectorise.
     std::copy(g, g + W, pad + rmax);
@@ -136,7 +137,7 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
   for (int y = 0; y < H; ++y) {
     std::int32_t* b0 = ws.blur0.data() + static_cast<std::size_t>(y) * S;
     std::int32_t* dog = ws.dog.data() + static_cast<std::size_t>(y) * S;
-    const std::int32_t** src0 = ws.tap_rows[omp_get_thread_num()].value.data();
+    const std::int32_t** src0 = ws.tap_rows[thread_number()].value.data();
     const std::int32_t** src1 = src0 + plan.taps0.size();
     pass0.rows_for(y, src0), pass1.rows_for(y, src1);
     int x = 0;
@@ -317,4 +318,5 @@ void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorksp
   }
 }
 
+}  // namespace THINOBS_SIMD_ISA
 }  // namespace thinobs::simd

@@ -4,10 +4,12 @@
 // the reference's bit for bit (tests/test_simd.cpp).
 #include <vector>
 
-#include "host/stages.hpp"
+#include "stages/stages.hpp"
 #include "simd/per_thread.hpp"
+#include "simd/isa.hpp"
 
 namespace thinobs::simd {
+inline namespace THINOBS_SIMD_ISA {
 
 // Buffers kept from frame to frame: after the first frame of a size, no allocation.
 struct EdgeWorkspace {
@@ -26,4 +28,5 @@ struct EdgeWorkspace {
 
 void edges(const cv::Mat1b& grey, const EdgePlan& plan, EdgeMap& out, EdgeWorkspace& ws);
 
+}  // namespace THINOBS_SIMD_ISA
 }  // namespace thinobs::simd

@@ -4,7 +4,10 @@
 #include <cstdint>
 #include <xsimd/xsimd.hpp>
 
+#include "simd/isa.hpp"
+
 namespace thinobs::simd {
+inline namespace THINOBS_SIMD_ISA {
 
 using Lanes = xsimd::batch<std::int32_t>;
 constexpr int kLanes = static_cast<int>(Lanes::size);
@@ -102,4 +105,5 @@ void for_each_byte_equal(const std::uint8_t* bytes, int n, std::uint8_t value, F
 // The instruction set's name ("avx512bw", "avx2", "sse2", "neon64", ...).
 inline const char* instruction_set() { return xsimd::default_arch::name(); }
 
+}  // namespace THINOBS_SIMD_ISA
 }  // namespace thinobs::simd

@@ -5,7 +5,10 @@
 // between the cores (it cost the search a sixth of its time).
 #include <vector>
 
+#include "simd/isa.hpp"
+
 namespace thinobs::simd {
+inline namespace THINOBS_SIMD_ISA {
 
 template <class T>
 struct alignas(64) PerThread {
@@ -15,4 +18,5 @@ struct alignas(64) PerThread {
 template <class T>
 using PerThreadVector = std::vector<PerThread<T>>;
 
+}  // namespace THINOBS_SIMD_ISA
 }  // namespace thinobs::simd

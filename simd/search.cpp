@@ -1,15 +1,16 @@
 #include "simd/search.hpp"
 
-#include <omp.h>
+#include "stages/threads.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "ref/search.hpp"
+#include "stages/candidates.hpp"
 #include "simd/lanes.hpp"
 
 namespace thinobs::simd {
+inline namespace THINOBS_SIMD_ISA {
 
 namespace {
 
@@ -211,7 +212,7 @@ FloatLanes gather_field(const Struct* base, const Lanes& index, std::size_t fiel
 }
 
 void check_candidates(const EdgeMap& target, const std::vector<SearchRequest>& requests,
-                      const ref::CandidateCheck& check, SearchCandidates& c) {
+                      const CandidateCheck& check, SearchCandidates& c) {
   const std::size_t n = c.count;  // padded to whole lane groups with copies of the last one
   for (std::size_t j = n; j % kLanes; ++j) c.edge[j] = c.edge[n - 1], c.request[j] = c.request[n - 1];
   const EdgePixel* edges = target.edges.data();
@@ -255,7 +256,7 @@ void summarise(const SearchCandidates& c, std::size_t first, std::size_t last, s
     }
     sum_n.store_aligned(n), sum_mean.store_aligned(mean), sum_m2.store_aligned(m2);
     for (std::size_t q = g; q < std::min(last - first, g + kLanes); ++q)
-      out[first + q] = ref::CandidateSummary(n[q - g], mean[q - g], m2[q - g]).result();
+      out[first + q] = CandidateSummary(n[q - g], mean[q - g], m2[q - g]).result();
   }
 }
 
@@ -281,16 +282,16 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
   alignas(64) float steps[kLanes];
   for (int k = 0; k < kLanes; ++k) steps[k] = static_cast<float>(k);
   const Targets targets{ws, target.index.ptr<int>(0), target.edges.data(), by_rank, FloatLanes::load_aligned(steps)};
-  const ref::CandidateCheck check(params);
+  const CandidateCheck check(params);
   const std::size_t blocks = (requests.size() + kBlock - 1) / kBlock;
   const std::size_t K = static_cast<std::size_t>(std::max(0, params.max_listed));
   if (K) listed->resize(requests.size() * K);
   const int band_rows = 1 + 2 * std::max(0, params.row_band);
-  ws.candidates.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  ws.candidates.resize(static_cast<std::size_t>(max_threads()));
 
 #pragma omp parallel
   {
-    SearchCandidates& c = ws.candidates[static_cast<std::size_t>(omp_get_thread_num())].value;
+    SearchCandidates& c = ws.candidates[static_cast<std::size_t>(thread_number())].value;
 #pragma omp for schedule(dynamic, 2)
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::size_t first = b * kBlock, last = std::min(requests.size(), first + kBlock);
@@ -319,4 +320,5 @@ void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, c
   }
 }
 
+}  // namespace THINOBS_SIMD_ISA
 }  // namespace thinobs::simd

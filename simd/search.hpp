@@ -3,15 +3,17 @@
 // steps at a time (positions, rounding, bounds and a bitmap of the edges
 // gathered on xsimd lanes), a stereo row taken as a run of the edge list
 // without a walk; blocks of requests spread over the cores. The candidates'
-// checks, positions and sums are the shared formulas (host/stage_formulas.h)
+// checks, positions and sums are the shared formulas (stages/formulas.h)
 // on lanes. Equal to the reference, candidates in the same order.
 #include <cstdint>
 #include <vector>
 
-#include "host/stages.hpp"
+#include "stages/stages.hpp"
 #include "simd/per_thread.hpp"
+#include "simd/isa.hpp"
 
 namespace thinobs::simd {
+inline namespace THINOBS_SIMD_ISA {
 
 // One thread's candidates of a block of requests, in the order found.
 struct SearchCandidates {
@@ -38,4 +40,5 @@ struct SearchWorkspace {
 void search(const EdgeMap& target, const std::vector<SearchRequest>& requests, const SearchParams& params,
             std::vector<SearchResult>& out, SearchWorkspace& ws, std::vector<float>* listed = nullptr);
 
+}  // namespace THINOBS_SIMD_ISA
 }  // namespace thinobs::simd

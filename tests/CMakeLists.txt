@@ -26,12 +26,17 @@ add_executable(thinobs_tests
   test_detector.cpp
   test_simd.cpp
   test_backend_equivalence.cpp
-  test_opencl.cpp
   test_allocations.cpp
   test_results.cpp
   test_environment.cpp
 )
+if(THINOBS_OPENCL_BUILT)
+  target_sources(thinobs_tests PRIVATE test_opencl.cpp)
+endif()
 target_link_libraries(thinobs_tests PRIVATE thinobs_tools GTest::gtest_main)
+if(THINOBS_OPENMP_BUILT)
+  target_link_libraries(thinobs_tests PRIVATE OpenMP::OpenMP_CXX)  # the tests that vary the thread count
+endif()
 target_compile_definitions(thinobs_tests PRIVATE THINOBS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # The sequences the tests render are kept on disk under a key of the
 # generator's sources (re-configured when one changes). The sanitizer build
@@ -92,7 +97,24 @@ add_test(NAME cli_device_needs_opencl
   COMMAND thinobs_cli run ${CMAKE_CURRENT_SOURCE_DIR}/data/broken-sequence -o ${CMAKE_BINARY_DIR}/test-tmp/device-out --device 0:0)
 set_tests_properties(cli_device_needs_opencl PROPERTIES PASS_REGULAR_EXPRESSION "--device: names an OpenCL device: it needs --backend opencl")
 
-# The OpenCL devices --device can name (PoCL's CPU device where tools/setup.sh installed it).
+# The OpenCL devices --device can name (PoCL's CPU device where tools/scripts/setup.sh installed it).
 add_test(NAME cli_devices COMMAND thinobs_cli devices)
 set_tests_properties(cli_devices PROPERTIES PASS_REGULAR_EXPRESSION "[0-9]+:[0-9]+  .*compute units"
   ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+
+# One binary for AVX2 and AVX-512 machines: the simd copies' instructions stay in them.
+if(THINOBS_SIMD_TARGETS)
+  if(BUILD_SHARED_LIBS)
+    add_test(NAME simd_isolation_library COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simd_isolation.sh $<TARGET_FILE:thinobs>)
+  endif()
+  add_test(NAME simd_isolation_program COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simd_isolation.sh $<TARGET_FILE:thinobs_cli>)
+endif()
+
+# The installed package: examples/minimal against it, alarms equal to thinobs run's.
+if(NOT THINOBS_SANITIZE)
+  add_test(NAME install_and_link_the_package
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${CMAKE_BINARY_DIR}/test-tmp/install $<BOOL:${BUILD_SHARED_LIBS}>)
+  set_tests_properties(install_and_link_the_package PROPERTIES TIMEOUT 900
+    PASS_REGULAR_EXPRESSION "alarms equal thinobs run's" ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+endif()

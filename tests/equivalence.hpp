@@ -6,7 +6,7 @@
 // Tolerance: none. Every decision is integer (blur, DoG, gradient,
 // thresholds, hysteresis, distances) and every real value (subpixel
 // crossings, gradients in grey levels, candidate positions and their mean and
-// variance) comes from the same expressions (host/stage_formulas.h) in the
+// variance) comes from the same expressions (stages/formulas.h) in the
 // same order without fused multiply-adds and with correctly rounded division
 // and square root, so the outputs are equal bit for bit; a test that needed a
 // tolerance would be hiding a difference in steps.
@@ -20,10 +20,11 @@
 #include <random>
 
 #include "fixtures.hpp"
-#include "host/backend.hpp"
+#include "host/pipeline/backends.hpp"
 #include "host/io/csv.hpp"
-#include "host/io/pfm.hpp"
+#include "tools/io/pfm.hpp"
 #include "tools/run.hpp"
+#include "tools/console.hpp"
 
 namespace thinobs::test {
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "host/io/sequence.hpp"
-#include "host/motion_prior.hpp"
+#include "host/estimation/motion_prior.hpp"
 #include "tools/synth/sequence_writer.hpp"
 
 namespace thinobs::test {

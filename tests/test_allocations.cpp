@@ -9,8 +9,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "fixtures.hpp"
-#include "host/detector.hpp"
-#include "host/opencl/backend.hpp"
+#include "host/pipeline/detector.hpp"
+#include "host/build_config.hpp"
+#include "kernels/backend.hpp"
 
 namespace {
 std::atomic<long> allocations{0};
@@ -80,9 +81,11 @@ void expect_stages_allocate_nothing_once_warm(Backend& backend) {
 TEST(Allocations, SimdStagesAllocateNothingOnceWarm) { expect_stages_allocate_nothing_once_warm(*make_backend("simd")); }
 
 // The host glue's allocations (the OpenCL driver's own, through malloc, are not counted).
+#if THINOBS_WITH_OPENCL
 TEST(Allocations, OpenClStagesAllocateNothingOnceWarm) {
   expect_stages_allocate_nothing_once_warm(*make_opencl_backend(""));
 }
+#endif
 
 TEST(Allocations, DetectorAllocatesAlmostNothingPerFrameOnceWarm) {
   const fs::path seq = test::generated("pole", 12, 640, 480);

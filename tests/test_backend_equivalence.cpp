@@ -1,9 +1,12 @@
-// The simd and OpenCL backends against the reference, stage by stage and end
-// to end (tests/equivalence.hpp says why the tolerance is none).
+// The simd backend of each instruction set built in and the OpenCL backend
+// against the reference, stage by stage and end to end (tests/equivalence.hpp
+// says why the tolerance is none).
 #include <random>
 
 #include "equivalence.hpp"
-#include "host/opencl/backend.hpp"
+#include "host/build_config.hpp"
+#include "kernels/backend.hpp"
+#include "simd/backend.hpp"
 
 using namespace thinobs;
 using namespace thinobs::test;
@@ -11,9 +14,21 @@ using namespace thinobs::test;
 namespace {
 
 // The backend itself, never make_backend's fallback: an OpenCL test without
-// OpenCL fails, saying why.
+// OpenCL fails, saying why. "simd:ISA" is that instruction set's copy.
 std::unique_ptr<Backend> backend_named(const std::string& name) {
-  return name == "opencl" ? make_opencl_backend("") : make_backend(name);
+#if THINOBS_WITH_OPENCL
+  if (name == "opencl") return make_opencl_backend("");
+#endif
+  if (name.rfind("simd:", 0) == 0) return make_simd_backend(name.substr(5));
+  return make_backend(name);
+}
+
+// What this build and this CPU can test: every simd copy it runs, and OpenCL when built in.
+std::vector<std::string> tested_backends() {
+  std::vector<std::string> names;
+  for (const std::string& isa : simd_instruction_sets()) names.push_back("simd:" + isa);
+  if (THINOBS_WITH_OPENCL) names.emplace_back("opencl");
+  return names;
 }
 
 class Equivalence : public ::testing::TestWithParam<std::string> {
@@ -142,13 +157,20 @@ TEST_P(Equivalence, SearchOfAMapListedOutOfOrderEqualsTheReference) {
   EXPECT_GT(with_candidates, 300);
 }
 
+// The detector makes its backend by name: "simd" is the widest copy this CPU runs.
 TEST_P(Equivalence, WholeDetectorEqualsTheReferenceOnGeneratedSequences) {
-  expect_same_runs(GetParam(), generated("pole", 30), "pole", Mode::stereo);
-  expect_same_runs(GetParam(), generated("cable", 30), "cable", Mode::stereo);
-  expect_same_runs(GetParam(), generated("cable", 30), "cable_mono", Mode::mono);
+  if (GetParam().rfind("simd:", 0) == 0 && GetParam() != "simd:" + simd_instruction_sets().front())
+    GTEST_SKIP() << "the detector runs the widest copy, simd:" << simd_instruction_sets().front();
+  const std::string backend = GetParam() == "opencl" ? "opencl" : "simd";
+  expect_same_runs(backend, generated("pole", 30), "pole", Mode::stereo);
+  expect_same_runs(backend, generated("cable", 30), "cable", Mode::stereo);
+  expect_same_runs(backend, generated("cable", 30), "cable_mono", Mode::mono);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, Equivalence, ::testing::Values("simd", "opencl"),
-                         [](const auto& param_info) { return param_info.param; });
+INSTANTIATE_TEST_SUITE_P(Backends, Equivalence, ::testing::ValuesIn(tested_backends()), [](const auto& param_info) {
+  std::string name = param_info.param;
+  std::replace(name.begin(), name.end(), ':', '_');
+  return name;
+});
 
 }  // namespace

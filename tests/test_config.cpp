@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "fixtures.hpp"
-#include "host/config.hpp"
+#include "host/pipeline/config.hpp"
 
 using namespace thinobs;
 

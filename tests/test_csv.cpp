@@ -20,7 +20,7 @@ TEST(Csv, ReadsImuRowsWithCommentsAndCrLf) {
   const auto dir = test::scratch("csv_ok");
   test::write_file(dir / "imu.csv", "#timestamp [ns],wx,wy,wz,ax,ay,az\r\n10,0.1,0.2,0.3,1,2,3\r\n\r\n20,0.1,0,0,0,0,9.81\r\n");
   std::vector<std::string> reports;
-  const auto imu = csv::read_imu(dir / "imu.csv", [&](const std::string& m) { reports.push_back(m); });
+  const auto imu = csv::read_imu(dir / "imu.csv", [&](Severity, const std::string& m) { reports.push_back(m); });
   ASSERT_EQ(imu.size(), 2u);
   EXPECT_EQ(imu[0].t, 10);
   EXPECT_DOUBLE_EQ(imu[0].gyro.z(), 0.3);
@@ -35,7 +35,7 @@ TEST(Csv, BadRowsAreReportedAndSkipped) {
   const auto rows_of = [&](const std::string& name, const std::string& text, auto read) {
     test::write_file(dir / name, text);
     std::vector<std::string> said;
-    const auto got = read(dir / name, [&](const std::string& m) { said.push_back(m); });
+    const auto got = read(dir / name, [&](Severity, const std::string& m) { said.push_back(m); });
     return std::make_pair(got.size(), said);
   };
   const auto expect_one = [](const std::pair<std::size_t, std::vector<std::string>>& r, std::size_t kept,
@@ -71,7 +71,7 @@ TEST(Csv, TimestampsOutOfOrderAreReportedAndDropped) {
   const auto dir = test::scratch("csv_order");
   test::write_file(dir / "data.csv", "#timestamp [ns],filename\n100,a.png\n300,c.png\n200,b.png\n300,d.png\n400,e.png\n");
   std::vector<std::string> reports;
-  const auto list = csv::read_image_list(dir / "data.csv", [&](const std::string& m) { reports.push_back(m); });
+  const auto list = csv::read_image_list(dir / "data.csv", [&](Severity, const std::string& m) { reports.push_back(m); });
   ASSERT_EQ(list.size(), 3u);
   EXPECT_EQ(list[0].filename, "a.png");
   EXPECT_EQ(list[1].filename, "c.png");
@@ -82,7 +82,7 @@ TEST(Csv, TimestampsOutOfOrderAreReportedAndDropped) {
 }
 
 TEST(Csv, MissingFileIsNamed) {
-  EXPECT_NE(error_of([] { csv::read_imu("/nonexistent/imu0/data.csv", [](const std::string&) {}); })
+  EXPECT_NE(error_of([] { csv::read_imu("/nonexistent/imu0/data.csv", [](thinobs::Severity, const std::string&) {}); })
                 .find("/nonexistent/imu0/data.csv"),
             std::string::npos);
 }

@@ -11,10 +11,11 @@
 
 #include "fixtures.hpp"
 #include "host/io/csv.hpp"
-#include "host/io/pfm.hpp"
-#include "host/io/results.hpp"
+#include "tools/io/pfm.hpp"
+#include "tools/io/results.hpp"
 #include "tools/eval/evaluate.hpp"
 #include "tools/run.hpp"
+#include "tools/console.hpp"
 
 using namespace thinobs;
 namespace fs = std::filesystem;
@@ -430,7 +431,7 @@ TEST(Detector, BlindFramesAreFlaggedAndAFrozenOneIsNotUsed) {
   const Sequence seq = Sequence::open(dir);
   std::vector<std::string> said;
   cli::RunOptions o;
-  o.report = [&](const std::string& m) { said.push_back(m); };
+  o.report = [&](Severity, const std::string& m) { said.push_back(m); };
   const fs::path out = test::scratch("det_blind_frames_out");
   cli::run_detector(seq, out, o);
   const auto frames = csv::read_result_frames(out / "frames.csv", stderr_reporter());

@@ -4,8 +4,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "host/backend.hpp"
-#include "host/edge_threshold.hpp"
+#include "host/pipeline/backends.hpp"
+#include "host/estimation/edge_threshold.hpp"
 
 using namespace thinobs;
 

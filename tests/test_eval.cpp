@@ -4,8 +4,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fixtures.hpp"
-#include "host/io/pfm.hpp"
-#include "host/io/results.hpp"
+#include "tools/io/pfm.hpp"
+#include "tools/io/results.hpp"
 #include "host/io/sequence.hpp"
 #include "tools/eval/evaluate.hpp"
 #include "tools/eval/thin_structures.hpp"
@@ -310,7 +310,7 @@ TEST(Eval, MissingResultFilesAreReported) {
     }
   }
   std::vector<std::string> said;
-  const auto collect = [&](const std::string& m) { said.push_back(m); };
+  const auto collect = [&](Severity, const std::string& m) { said.push_back(m); };
   evaluate_run(seq_dir, run, collect);
   EXPECT_TRUE(said.empty()) << said.front();
   const fs::path gone = ResultFiles{run}.obstacle(seq.timestamp(3));

@@ -6,7 +6,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "host/gyro_bias.hpp"
+#include "host/estimation/gyro_bias.hpp"
 
 using namespace thinobs;
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "host/image_noise.hpp"
+#include "host/estimation/image_noise.hpp"
 #include "ref/edges.hpp"
 
 using namespace thinobs;

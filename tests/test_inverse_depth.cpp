@@ -2,7 +2,7 @@
 
 #include "fixtures.hpp"
 
-#include "host/inverse_depth.hpp"
+#include "host/estimation/inverse_depth.hpp"
 
 using namespace thinobs;
 

@@ -3,7 +3,7 @@
 
 #include "fixtures.hpp"
 
-#include "host/labelling.hpp"
+#include "host/pipeline/labelling.hpp"
 
 using namespace thinobs;
 

@@ -5,7 +5,7 @@
 
 #include "fixtures.hpp"
 #include "host/io/sequence.hpp"
-#include "host/motion_prior.hpp"
+#include "host/estimation/motion_prior.hpp"
 
 using namespace thinobs;
 

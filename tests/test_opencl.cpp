@@ -11,15 +11,15 @@
 #include <random>
 
 #include "equivalence.hpp"
-#include "host/opencl/backend.hpp"
-#include "host/opencl/program.hpp"
+#include "kernels/backend.hpp"
+#include "kernels/program.hpp"
 
 using namespace thinobs;
 using namespace thinobs::test;
 
 TEST(OpenCl, ListsAndChoosesDevices) {
   const auto devices = opencl::list_devices();
-  ASSERT_FALSE(devices.empty()) << "no OpenCL device: tools/setup.sh installs pocl-opencl-icd";
+  ASSERT_FALSE(devices.empty()) << "no OpenCL device: tools/scripts/setup.sh installs pocl-opencl-icd";
   for (const auto& d : devices) std::cout << opencl::describe(d) << "\n";
   const auto& first = devices.front();
   const std::string by_number = std::to_string(first.platform) + ":" + std::to_string(first.index);
@@ -38,20 +38,26 @@ TEST(OpenCl, ListsAndChoosesDevices) {
 TEST(OpenCl, TheEnvironmentNamesTheDeviceWhenNoOptionDoes) {
   const auto devices = opencl::list_devices();
   ASSERT_FALSE(devices.empty());
-  setenv(opencl::kDeviceVariable, "no-such-device-anywhere", 1);
+  setenv(kDeviceVariable, "no-such-device-anywhere", 1);
   EXPECT_THROW(opencl::choose_device(""), std::runtime_error);
   EXPECT_NO_THROW(opencl::choose_device(devices.front().name));  // an option wins over the variable
-  unsetenv(opencl::kDeviceVariable);
+  unsetenv(kDeviceVariable);
   EXPECT_NO_THROW(opencl::choose_device(""));
 }
 
 TEST(OpenCl, AnUnavailableDeviceFallsBackToSimdAndSaysSo) {
+  std::vector<std::pair<Severity, std::string>> said;
   testing::internal::CaptureStderr();
-  const auto b = make_backend("opencl", "no-such-device-anywhere");
-  const std::string said = testing::internal::GetCapturedStderr();
+  const auto b = make_backend("opencl", "no-such-device-anywhere",
+                              [&](Severity s, const std::string& m) { said.emplace_back(s, m); });
+  const auto quiet = make_backend("opencl", "no-such-device-anywhere");
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "") << "the library prints nothing itself";
   EXPECT_EQ(b->name(), "simd");
-  EXPECT_NE(said.find("running on simd"), std::string::npos) << said;
-  EXPECT_NE(said.find("no-such-device-anywhere"), std::string::npos) << said;
+  EXPECT_EQ(quiet->name(), "simd");
+  ASSERT_EQ(said.size(), 1u);
+  EXPECT_EQ(said[0].first, Severity::warning);
+  EXPECT_NE(said[0].second.find("running on simd"), std::string::npos) << said[0].second;
+  EXPECT_NE(said[0].second.find("no-such-device-anywhere"), std::string::npos) << said[0].second;
 }
 
 TEST(OpenCl, ABuildFailureCarriesTheBuildLog) {

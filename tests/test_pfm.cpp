@@ -4,8 +4,8 @@
 #include <fstream>
 
 #include "fixtures.hpp"
-#include "host/error.hpp"
-#include "host/io/pfm.hpp"
+#include "host/report.hpp"
+#include "tools/io/pfm.hpp"
 
 using namespace thinobs;
 

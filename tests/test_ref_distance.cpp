@@ -4,7 +4,7 @@
 #include <climits>
 #include <random>
 
-#include "host/backend.hpp"
+#include "host/pipeline/backends.hpp"
 
 using namespace thinobs;
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "host/backend.hpp"
+#include "host/pipeline/backends.hpp"
 #include "ref/edges.hpp"
 
 using namespace thinobs;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "host/backend.hpp"
+#include "host/pipeline/backends.hpp"
 #include "ref/search.hpp"
 
 using namespace thinobs;

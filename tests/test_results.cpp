@@ -4,7 +4,7 @@
 
 #include "fixtures.hpp"
 #include "host/io/csv.hpp"
-#include "host/io/results.hpp"
+#include "tools/io/results.hpp"
 
 using namespace thinobs;
 namespace fs = std::filesystem;
@@ -32,7 +32,7 @@ TEST(ResultsWriter, AFailedWriteStopsAndFramesCsvListsOnlyWholeFrames) {
         << e.what();
   }
   std::vector<std::string> said;
-  const auto rows = csv::read_result_frames(run / "frames.csv", [&](const std::string& m) { said.push_back(m); });
+  const auto rows = csv::read_result_frames(run / "frames.csv", [&](Severity, const std::string& m) { said.push_back(m); });
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].t, 1000);
   EXPECT_TRUE(said.empty());

@@ -10,7 +10,7 @@ namespace {
 struct Collect {
   std::vector<std::string> messages;
   Reporter reporter() {
-    return [this](const std::string& m) { messages.push_back(m); };
+    return [this](Severity, const std::string& m) { messages.push_back(m); };
   }
 };
 }  // namespace

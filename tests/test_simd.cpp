@@ -2,24 +2,33 @@
 // results whatever the number of threads. Its equivalence with the reference,
 // stage by stage and end to end: test_backend_equivalence.cpp.
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include "equivalence.hpp"
+#include "simd/backend.hpp"
 #include "simd/lanes.hpp"
 #include "simd/search.hpp"
+#include "stages/threads.hpp"
 
 using namespace thinobs;
 using namespace thinobs::test;
 
-TEST(Simd, ReportsItsInstructionSet) {
-  std::cout << "simd backend: " << simd::instruction_set() << ", " << simd::kLanes << " int32 lanes\n";
-  EXPECT_EQ(make_backend("simd")->name(), "simd");
+TEST(Simd, RunsTheWidestInstructionSetThisCpuHas) {
+  const std::vector<std::string> sets = simd_instruction_sets();
+  ASSERT_FALSE(sets.empty());
+  EXPECT_EQ(sets.back(), "baseline") << "the baseline copy runs on every CPU of the target";
+  const auto best = make_backend("simd");
+  std::cout << "simd backend: " << best->device() << "\n";
+  EXPECT_EQ(best->name(), "simd");
+  EXPECT_EQ(best->device(), make_simd_backend(sets.front())->device());
+  EXPECT_THROW(make_simd_backend("avx1024"), std::invalid_argument);
 }
+
+#ifdef _OPENMP
 
 TEST(Simd, StagesGiveTheSameWithAnyNumberOfThreads) {
   // Row bands per thread: more threads than rows leaves bands empty, and
   // hysteresis must cross every band border (8 threads on a 2-core machine too).
-  const int cores = omp_get_max_threads();
+  const int cores = max_threads();
   const auto ref = make_backend("ref"), simd = make_backend("simd");
   const std::vector<cv::Mat1b> images = test_images();
   for (const int threads : {1, 3, 8}) {
@@ -38,6 +47,7 @@ TEST(Simd, StagesGiveTheSameWithAnyNumberOfThreads) {
   }
   omp_set_num_threads(cores);
 }
+#endif
 
 TEST(Simd, ALongSegmentTakesNoMoreRoomThanTheImageHolds) {
   // A segment is walked step by step, but a line meets at most W + H pixels

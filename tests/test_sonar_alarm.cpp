@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "host/sonar_alarm.hpp"
+#include "host/pipeline/sonar_alarm.hpp"
 #include "tools/synth/render.hpp"
 #include "tools/synth/scenes.hpp"
 #include "tools/synth/sensors.hpp"

@@ -1,9 +1,9 @@
-// The stereo search's choice among its candidates (host/stereo_match.hpp).
+// The stereo search's choice among its candidates (host/pipeline/stereo_match.hpp).
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
 
-#include "host/stereo_match.hpp"
+#include "host/pipeline/stereo_match.hpp"
 
 using namespace thinobs;
 

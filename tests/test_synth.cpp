@@ -5,7 +5,7 @@
 
 #include "fixtures.hpp"
 #include "host/io/csv.hpp"
-#include "host/io/pfm.hpp"
+#include "tools/io/pfm.hpp"
 #include "host/io/sequence.hpp"
 #include "tools/synth/render.hpp"
 #include "tools/synth/scenes.hpp"

@@ -3,17 +3,19 @@
 
 #include "fixtures.hpp"
 
+#ifdef _OPENMP
 #include <omp.h>
+#endif
 #include <algorithm>
 #include <functional>
 #include <iostream>
 #include <random>
 
-#include "host/backend.hpp"
-#include "host/io/pfm.hpp"
+#include "host/pipeline/backends.hpp"
+#include "tools/io/pfm.hpp"
 #include "host/io/sequence.hpp"
-#include "host/motion_prior.hpp"
-#include "host/tracker.hpp"
+#include "host/estimation/motion_prior.hpp"
+#include "host/estimation/tracker.hpp"
 
 using namespace thinobs;
 
@@ -96,6 +98,7 @@ TEST(Tracker, RecoversAKnownMotionFromAnOffPrior) {
   EXPECT_GT(r.covariance.diagonal().minCoeff(), 0);
 }
 
+#ifdef _OPENMP
 TEST(Tracker, ThePoseDoesNotDependOnTheCores) {
   const Eigen::Isometry3d truth = motion(0.03, 0.008, 0.6, -0.3);
   const Synthetic s = make_scene(truth, 900, 1);
@@ -114,6 +117,7 @@ TEST(Tracker, ThePoseDoesNotDependOnTheCores) {
   }
   omp_set_num_threads(cores);
 }
+#endif
 
 TEST(Tracker, StrongPriorsHoldThePoseAtThePrior) {
   const Eigen::Isometry3d truth = motion(0.03, 0.0, 0.5, 0.0);

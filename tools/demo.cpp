@@ -1,3 +1,4 @@
+#include "tools/console.hpp"
 #include "tools/demo.hpp"
 
 #include <fstream>
@@ -28,7 +29,7 @@ int run_demo(const fs::path& out) {
   synth::write_sequence(o, seq_dir, progress_line("  synth"));
 
   std::cout << "Running the SGBM baseline ...\n";
-  const Sequence seq = Sequence::open(seq_dir);
+  const Sequence seq = Sequence::open(seq_dir, stderr_reporter());
   baseline::SgbmOptions so;
   so.overlay = true;
   baseline::run_sgbm(seq, run_dir, so, progress_line("  sgbm"));

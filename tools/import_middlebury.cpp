@@ -4,9 +4,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
-#include "host/error.hpp"
+#include "host/report.hpp"
 #include "host/io/csv.hpp"
-#include "host/io/pfm.hpp"
+#include "tools/io/pfm.hpp"
 #include "host/io/sensor_yaml.hpp"
 #include "tools/eval/thin_structures.hpp"
 

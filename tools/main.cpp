@@ -3,9 +3,11 @@
 #include <fstream>
 #include <iostream>
 
-#include "host/config.hpp"
-#include "host/error.hpp"
-#include "host/opencl/device.hpp"
+#include "tools/console.hpp"
+#include "host/pipeline/config.hpp"
+#include "host/report.hpp"
+#include "host/build_config.hpp"
+#include "kernels/backend.hpp"
 #include "host/io/sensor_yaml.hpp"
 #include "host/io/sequence.hpp"
 #include "tools/baseline/sgbm.hpp"
@@ -94,7 +96,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(std::vector<std::string>(std::begin(kBackendNames), std::end(kBackendNames))));
   run_cmd->add_option("--device", run_device,
                       "OpenCL device for --backend opencl: P:D or a part of its name (see `thinobs devices`); default: $" +
-                          std::string(opencl::kDeviceVariable) + ", else the first GPU, else the first device");
+                          std::string(kDeviceVariable) + ", else the first GPU, else the first device");
   run_cmd->add_flag("--overlay", run_overlay, "write overlay pictures");
   run_cmd->add_option("--config", run_config, "YAML configuration (see `thinobs config`); the options above override it");
 
@@ -117,7 +119,7 @@ int main(int argc, char** argv) {
     if (*synth_cmd) return cli::synth_command(synth_args);
     if (*eval_cmd) return eval_command(eval_args, eval_set, json_file, plot_file);
     if (*sgbm_cmd) {
-      const Sequence seq = Sequence::open(sgbm_seq);
+      const Sequence seq = Sequence::open(sgbm_seq, stderr_reporter());
       baseline::SgbmOptions o;
       o.three_way = sgbm_mode == "3way";
       o.overlay = overlay;
@@ -145,15 +147,19 @@ int main(int argc, char** argv) {
         o.config.opencl_device = run_device;
       }
       o.overlay = run_overlay;
-      const Sequence seq = Sequence::open(run_seq);
+      const Sequence seq = Sequence::open(run_seq, stderr_reporter());
       const int n = cli::run_detector(seq, run_out, o, cli::progress_line("run"));
       std::cerr << "wrote " << n << " frames to " << run_out << "\n";
       return 0;
     }
     if (*devices_cmd) {
-      const auto devices = opencl::list_devices();
+#if THINOBS_WITH_OPENCL
+      const std::vector<std::string> devices = describe_opencl_devices();
       if (devices.empty()) std::cout << "no OpenCL device (is an OpenCL driver such as pocl-opencl-icd installed?)\n";
-      for (const auto& d : devices) std::cout << opencl::describe(d) << "\n";
+      for (const std::string& d : devices) std::cout << d << "\n";
+#else
+      std::cout << "no OpenCL: this thinobs is built without it (THINOBS_WITH_OPENCL=OFF)\n";
+#endif
       return 0;
     }
     if (*config_cmd) {

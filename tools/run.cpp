@@ -2,8 +2,8 @@
 
 #include <map>
 
-#include "host/io/results.hpp"
-#include "host/motion_prior.hpp"
+#include "tools/io/results.hpp"
+#include "host/estimation/motion_prior.hpp"
 
 namespace thinobs::cli {
 namespace fs = std::filesystem;
@@ -34,7 +34,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     throw InputError::at(seq.dir() / "mav0" / "cam1", 0, "stereo mode needs the right camera (none in this sequence): use --mode mono");
   if (opt.config.mode == Mode::stereo)
     if (const auto problem = rig_problem(opt.config, g)) throw InputError::at(seq.dir() / "mav0" / "cam1" / "sensor.yaml", 0, *problem);
-  Detector detector(opt.config, g, seq.sonar_ring());
+  Detector detector(opt.config, g, seq.sonar_ring(), opt.report);
   const MotionPriorSource priors(g.T_B_C, seq.odometry(), seq.imu(),
                                  seq.imu_sensor() ? seq.imu_sensor()->T_BS : Eigen::Isometry3d::Identity());
   ResultsWriter writer(out);
@@ -49,10 +49,10 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
   const auto report_blindness = [&](std::size_t i, Timestamp t, const FrameResult& f) {
     if (f.blind == was) return;
     if (f.blind != Blindness::none)
-      opt.report("frame " + std::to_string(i) + " (" + std::to_string(t) + "): vision blind (" + blindness_name(f.blind) +
+      opt.report.warning("frame " + std::to_string(i) + " (" + std::to_string(t) + "): vision blind (" + blindness_name(f.blind) +
                  "); only the sonars watch");
     else
-      opt.report("frame " + std::to_string(i) + " (" + std::to_string(t) + "): vision back");
+      opt.report.warning("frame " + std::to_string(i) + " (" + std::to_string(t) + "): vision back");
     was = f.blind;
   };
   std::size_t next_sonar = 0;

@@ -5,8 +5,9 @@
 #include <filesystem>
 #include <functional>
 
-#include "host/detector.hpp"
+#include "host/pipeline/detector.hpp"
 #include "host/io/sequence.hpp"
+#include "tools/console.hpp"
 
 namespace thinobs::cli {
 

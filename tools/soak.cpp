@@ -2,13 +2,14 @@
 // forth (1, 2, ..., n, n-1, ...) for FRAMES frames (10,000 by default), one
 // FrameResult reused as a robot's loop would, writing nothing. It prints the
 // resident memory every thousand frames and, at the end, the peak and the
-// growth since frame 1,000: a long run must stay flat (tools/soak.sh).
+// growth since frame 1,000: a long run must stay flat (tools/scripts/soak.sh).
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
 
-#include "host/detector.hpp"
+#include "tools/console.hpp"
+#include "host/pipeline/detector.hpp"
 #include "host/io/sequence.hpp"
 
 namespace {
@@ -30,14 +31,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const thinobs::Sequence seq = thinobs::Sequence::open(argv[1]);
+    const thinobs::Sequence seq = thinobs::Sequence::open(argv[1], thinobs::stderr_reporter());
     const long frames = argc > 2 ? std::atol(argv[2]) : 10000;
     const long n = static_cast<long>(seq.frame_count());
     if (n < 2 || frames < 1) throw std::invalid_argument("needs a sequence of 2 frames or more and FRAMES > 0");
     thinobs::DetectorConfig config;
     if (!seq.stereo()) config.mode = thinobs::Mode::mono;
     if (seq.volume()) config.volume = *seq.volume();
-    thinobs::Detector detector(config, seq.geometry(), seq.sonar_ring());
+    thinobs::Detector detector(config, seq.geometry(), seq.sonar_ring(), thinobs::stderr_reporter());
     thinobs::FrameResult r;
     long rss_at_1000 = 0, alarms = 0;
     for (long k = 0; k < frames; ++k) {

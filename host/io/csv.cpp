@@ -142,7 +142,7 @@ auto parse_rows(const fs::path& file, int columns, const Reporter& report, Parse
                                                std::to_string(out.back().t));
       out.push_back(std::move(sample));
     } catch (const InputError& e) {
-      report(std::string(e.what()) + "; row skipped");
+      report.warning(std::string(e.what()) + "; row skipped");
     }
   }
   return out;

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "host/error.hpp"
+#include "host/report.hpp"
 #include "host/types.hpp"
 
 namespace thinobs::csv {

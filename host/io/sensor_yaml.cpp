@@ -7,7 +7,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "host/error.hpp"
+#include "host/report.hpp"
 
 namespace thinobs::yaml {
 namespace fs = std::filesystem;

@@ -4,7 +4,7 @@
 // file:line; writers produce what the readers (and EuRoC tools) accept.
 #include <filesystem>
 
-#include "host/error.hpp"
+#include "host/report.hpp"
 #include "host/types.hpp"
 
 namespace thinobs::yaml {

@@ -18,9 +18,9 @@ Sequence Sequence::open(const fs::path& dir, Reporter report) {
 
   const fs::path cam0 = mav / "cam0", cam1 = mav / "cam1";
   s.left_camera_ = yaml::read_camera(cam0 / "sensor.yaml");
-  auto left_list = csv::read_image_list(cam0 / "data.csv", [&](const std::string& m) {
+  auto left_list = csv::read_image_list(cam0 / "data.csv", [&](Severity, const std::string& m) {
     ++s.dropped_rows_;
-    s.report_(m);
+    s.report_.warning(m);
   });
   if (fs::exists(cam1)) s.right_camera_ = yaml::read_camera(cam1 / "sensor.yaml");
 
@@ -32,7 +32,7 @@ Sequence Sequence::open(const fs::path& dir, Reporter report) {
     if (s.right_camera_) {
       const auto it = right_by_time.find(e.t);
       if (it == right_by_time.end()) {
-        s.report_((cam0 / "data.csv").string() + ":" + std::to_string(e.line) + ": frame " + std::to_string(e.t) +
+        s.report_.warning((cam0 / "data.csv").string() + ":" + std::to_string(e.line) + ": frame " + std::to_string(e.t) +
                   " has no cam1 image with the same timestamp; frame skipped");
         ++s.dropped_rows_;
         continue;
@@ -74,18 +74,18 @@ std::optional<cv::Mat> Sequence::read_grey(const fs::path& file, std::size_t i, 
                             (file.parent_path().parent_path() / "data.csv").string() + ":" + std::to_string(line) + ")";
   std::error_code error;
   if (!fs::exists(file, error)) {
-    report_(where + ": image is " + (error ? "unreadable (" + error.message() + ")" : std::string("missing")) +
+    report_.warning(where + ": image is " + (error ? "unreadable (" + error.message() + ")" : std::string("missing")) +
             "; frame skipped");
     return std::nullopt;
   }
   cv::Mat grey = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
   if (grey.empty()) {
-    report_(where + ": image cannot be decoded; frame skipped");
+    report_.warning(where + ": image cannot be decoded; frame skipped");
     return std::nullopt;
   }
   const auto& g = geometry();
   if (grey.cols != g.width || grey.rows != g.height) {
-    report_(where + ": image is " + std::to_string(grey.cols) + "x" + std::to_string(grey.rows) + ", sensor.yaml says " +
+    report_.warning(where + ": image is " + std::to_string(grey.cols) + "x" + std::to_string(grey.rows) + ", sensor.yaml says " +
             std::to_string(g.width) + "x" + std::to_string(g.height) + "; frame skipped");
     return std::nullopt;
   }

@@ -10,8 +10,8 @@
 #include <optional>
 #include <vector>
 
-#include "host/error.hpp"
-#include "host/rectify.hpp"
+#include "host/report.hpp"
+#include "host/io/rectify.hpp"
 #include "host/types.hpp"
 
 namespace thinobs {
@@ -24,7 +24,7 @@ struct StereoFrame {
 
 class Sequence {
  public:
-  static Sequence open(const std::filesystem::path& dir, Reporter report = stderr_reporter());
+  static Sequence open(const std::filesystem::path& dir, Reporter report = {});
 
   const std::filesystem::path& dir() const { return dir_; }
   std::string name() const { return dir_.filename().string(); }

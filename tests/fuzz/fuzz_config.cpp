@@ -1,7 +1,7 @@
-// The detector's configuration reader (host/config.hpp): a value it accepts is
+// The detector's configuration reader (host/pipeline/config.hpp): a value it accepts is
 // inside its domain, which the Detector checks again.
 #include "fuzz_input.hpp"
-#include "host/config.hpp"
+#include "host/pipeline/config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return thinobs::fuzz::read_as_file(data, size, ".yaml", [](const std::filesystem::path& f) {

@@ -4,7 +4,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return thinobs::fuzz::read_as_file(data, size, ".csv", [](const std::filesystem::path& f) {
-    const thinobs::Reporter quiet = [](const std::string&) {};
+    const thinobs::Reporter quiet = [](thinobs::Severity, const std::string&) {};
     thinobs::csv::read_imu(f, quiet);
     thinobs::csv::read_poses(f, quiet);
     thinobs::csv::read_ground_truth(f, quiet);

@@ -15,7 +15,7 @@
 #include <fstream>
 #include <string>
 
-#include "host/error.hpp"
+#include "host/report.hpp"
 
 namespace thinobs::fuzz {
 

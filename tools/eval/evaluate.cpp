@@ -4,8 +4,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "host/io/csv.hpp"
-#include "host/io/pfm.hpp"
-#include "host/io/results.hpp"
+#include "tools/io/pfm.hpp"
+#include "tools/io/results.hpp"
 #include "host/io/sequence.hpp"
 
 namespace thinobs::eval {
@@ -40,7 +40,7 @@ SequenceScore evaluate_run(const fs::path& sequence, const fs::path& run, const 
   SequenceScore score;
   score.name = seq.name();
   const ResultFiles files{run};
-  if (!fs::exists(files.frames_csv())) report(files.frames_csv().string() + ": missing; every frame counts as no alarm");
+  if (!fs::exists(files.frames_csv())) report.warning(files.frames_csv().string() + ": missing; every frame counts as no alarm");
   int scored = 0, missing = 0;
   fs::path first_missing;
   for (std::size_t i = 0; i < seq.frame_count(); ++i) {
@@ -59,7 +59,7 @@ SequenceScore evaluate_run(const fs::path& sequence, const fs::path& run, const 
   }
   // A run that lost files must not read as a detector that saw nothing.
   if (missing > 0)
-    report(run.string() + ": " + std::to_string(missing) + " disparity or obstacle files of the " + std::to_string(scored) +
+    report.warning(run.string() + ": " + std::to_string(missing) + " disparity or obstacle files of the " + std::to_string(scored) +
            " frames with ground truth are missing (the first: " + first_missing.string() +
            "); they are scored as predicting nothing");
   if (!seq.gt_frames().empty()) {
@@ -86,7 +86,7 @@ SetScore evaluate_set(const fs::path& sequences, const fs::path& runs, const Rep
   std::vector<AlarmScore> alarms;
   for (const auto& d : dirs) {
     const fs::path run = runs / d.filename();
-    if (!fs::exists(run)) report(run.string() + ": no run for sequence " + d.filename().string() + "; scored as empty");
+    if (!fs::exists(run)) report.warning(run.string() + ": no run for sequence " + d.filename().string() + "; scored as empty");
     set.sequences.push_back(evaluate_run(d, run, report));
     set.pixels.merge(set.sequences.back().pixels);
     if (set.sequences.back().has_alarm_truth) alarms.push_back(set.sequences.back().alarms);

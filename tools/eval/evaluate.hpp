@@ -6,8 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "host/error.hpp"
+#include "host/report.hpp"
 #include "tools/eval/metrics.hpp"
+#include "tools/console.hpp"
 
 namespace thinobs::eval {
 

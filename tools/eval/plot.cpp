@@ -4,7 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "host/error.hpp"
+#include "host/report.hpp"
 #include "tools/eval/evaluate.hpp"
 
 namespace thinobs::eval {

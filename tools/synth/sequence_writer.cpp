@@ -4,9 +4,9 @@
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
-#include "host/error.hpp"
+#include "host/report.hpp"
 #include "host/io/csv.hpp"
-#include "host/io/pfm.hpp"
+#include "tools/io/pfm.hpp"
 #include "host/io/sensor_yaml.hpp"
 
 namespace thinobs::synth {

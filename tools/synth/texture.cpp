@@ -3,7 +3,7 @@
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
-#include "host/error.hpp"
+#include "host/report.hpp"
 
 namespace thinobs::synth {
 

@@ -1,0 +1,112 @@
+#include "kernels/program.hpp"
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+#include "stages/stages.hpp"
+
+namespace thinobs::opencl {
+
+namespace {
+
+constexpr std::pair<int, int> kTiles[] = {{32, 8}, {16, 8}, {16, 4}, {8, 4}, {4, 4}, {2, 2}, {1, 1}};
+
+// Does a hysteresis tile (a work-group a tile) fit what the device reports?
+bool tile_fits(const DeviceInfo& d, int w, int h) {
+  const std::size_t bytes = static_cast<std::size_t>(w + 2) * (h + 2) + 64;
+  return static_cast<std::size_t>(w) * h <= d.max_work_group && static_cast<std::size_t>(w) <= d.max_item_sizes[0] &&
+         static_cast<std::size_t>(h) <= d.max_item_sizes[1] && bytes <= d.local_memory;
+}
+
+void choose_launch_shapes(Program& p, bool cpu, bool narrow) {
+  const DeviceInfo& d = p.device;
+  // A CPU: twice the device's own int vector width (two registers a vector),
+  // at most OpenCL C's 16: a work-item's fixed costs (a row's borders, a
+  // strip's ring, PoCL's loop over work-items) then spread over more pixels.
+  // On an 8-lane AVX2 device 16 pixels took blur_strips 4.8 -> 2.8 ms and
+  // distance_rows 2.1 -> 1.3 a frame at 640x480.
+  p.pixels_per_item = 1;
+  while (cpu && p.pixels_per_item < 16 && p.pixels_per_item <= d.native_int_width) p.pixels_per_item *= 2;
+  if (narrow) p.pixels_per_item = std::max(2, p.pixels_per_item / 2);
+  // A GPU: 32 pixels of a row by 4 rows. A CPU: 8 vectors by 8 rows, so that a
+  // row's few vectors are not rounded up to many idle work-items.
+  p.local_x = std::min<std::size_t>(cpu ? 8 : 32, std::min(d.max_work_group, d.max_item_sizes[0]));
+  p.local_y =
+      std::max<std::size_t>(1, std::min<std::size_t>({cpu ? 8u : 4u, d.max_work_group / p.local_x, d.max_item_sizes[1]}));
+  p.local_walk = cpu ? 1 : std::min<std::size_t>(64, std::min(d.max_work_group, d.max_item_sizes[0]));
+}
+
+std::string options_for(const Program& p) {
+  std::string o = "-cl-std=CL1.2 -DBLUR_SHIFT=" + std::to_string(2 * EdgePlan::kTapBits - EdgePlan::kBlurBits) +
+                  " -DPIXELS_PER_ITEM=" + std::to_string(p.pixels_per_item) +
+                  " -DMAX_BLUR_RADIUS=" + std::to_string(Program::kMaxBlurRadius) +
+                  " -DHYSTERESIS_SERIAL=" + std::to_string(p.serial_hysteresis ? 1 : 0) +
+                  " -DTILE_W=" + std::to_string(p.tile_w) + " -DTILE_H=" + std::to_string(p.tile_h);
+  // Division and square root as the host rounds them: the same bits as ref/.
+  if (p.device.correctly_rounded) o += " -cl-fp32-correctly-rounded-divide-sqrt";
+  return o;
+}
+
+// The largest tile that both the device and the built kernel take (its
+// registers and local memory can lower the device's limit).
+std::unique_ptr<Program> build(const DeviceInfo& device, KernelShape shape) {
+  const bool cpu = shape == KernelShape::cpu || shape == KernelShape::cpu_narrow;
+  auto p = std::make_unique<Program>();
+  p->device = device;
+  p->serial_hysteresis = cpu;
+  p->context = cl::Context(device.device);
+  choose_launch_shapes(*p, cpu, shape == KernelShape::cpu_narrow);
+  // A CPU: a work-item a tile, its stack of TILE_W * TILE_H ushorts (32 KB)
+  // private memory. Large tiles: fewer borders to scan and fewer passes for a
+  // chain to cross them (64x32 took 1.3 ms a frame at 640x480).
+  if (cpu) {
+    p->tile_w = 256, p->tile_h = 64;
+    p->options = options_for(*p);
+    p->program = build_source(p->context, device, kernel_source(), p->options);
+    return p;
+  }
+  for (const auto& [w, h] : kTiles) {
+    if (!tile_fits(device, w, h)) continue;
+    p->tile_w = w, p->tile_h = h;
+    p->options = options_for(*p);
+    p->program = build_source(p->context, device, kernel_source(), p->options);
+    const cl::Kernel hysteresis(p->program, "hysteresis_pass");
+    if (hysteresis.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(device.device) >= static_cast<std::size_t>(w) * h)
+      return p;
+  }
+  throw std::runtime_error("no hysteresis tile fits the work-groups of " + device.name);
+}
+
+}  // namespace
+
+cl::Program build_source(const cl::Context& context, const DeviceInfo& device, const std::string& source,
+                         const std::string& options) {
+  cl::Program program(context, source);
+  try {
+    program.build({device.device}, options.c_str());
+  } catch (const cl::Error&) {
+    std::string log;
+    try {
+      log = program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device.device);
+    } catch (const cl::Error&) {
+      log = "(no build log)";
+    }
+    throw std::runtime_error("the OpenCL kernels did not build on " + device.name + " with '" + options + "':\n" + log);
+  }
+  return program;
+}
+
+const Program& program_for(const DeviceInfo& device, KernelShape shape) {
+  static std::mutex mutex;
+  static std::map<std::pair<cl_device_id, KernelShape>, std::unique_ptr<Program>> built;
+  if (shape == KernelShape::automatic) shape = device.type == "CPU" ? KernelShape::cpu : KernelShape::gpu;
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::unique_ptr<Program>& p = built[{device.device(), shape}];
+  if (!p) p = build(device, shape);
+  return *p;
+}
+
+}  // namespace thinobs::opencl
