@@ -175,6 +175,8 @@ thinobs_warnings(thinobs_soak)
 install(TARGETS thinobs EXPORT thinobsTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The installed program finds a shared libthinobs beside it, wherever the prefix is.
+set_target_properties(thinobs_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS thinobs_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY host stages DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/thinobs FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")
 install(FILES ${PROJECT_BINARY_DIR}/generated/host/build_config.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/thinobs/host)

@@ -79,7 +79,7 @@ void BM_Detector(benchmark::State& state, const std::string& backend, bool profi
   }
   state.counters["fps"] = benchmark::Counter(static_cast<double>(processed), benchmark::Counter::kIsRate);
   const double n = static_cast<double>(processed);
-  // The host part (the 3 ms): tracking, propagation, labelling.
+  // The host part: tracking, propagation, labelling.
   state.counters["host_ms"] = (sum.tracking + sum.mapping + sum.labelling) / n;
   // Per stage, so that the slowest is plain to see.
   state.counters["edges_ms"] = sum.edges / n;

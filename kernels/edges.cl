@@ -172,7 +172,7 @@ static inline intV dog_v(__global const ushort* b0, __global const ushort* b1, i
 // A neighbour on the other side of zero, and this pixel the nearer to zero (or as near, when it is the first of the pair).
 static inline intV takes_crossing(intV d, intV e, int first) {
   // |d| as max(d, -d): PoCL 3.1 makes abs() of an int vector half-width
-  // instructions and shuffles (classify took 27 % longer, docs/OPENCL.md).
+  // instructions and shuffles (docs/OPENCL.md).
   const intV ad = max(d, -d), ae = max(e, -e);
   return ((d >= 0) ^ (e >= 0)) & (first ? ad <= ae : ad < ae);
 }

@@ -26,8 +26,6 @@ void choose_launch_shapes(Program& p, bool cpu, bool narrow) {
   // A CPU: twice the device's own int vector width (two registers a vector),
   // at most OpenCL C's 16: a work-item's fixed costs (a row's borders, a
   // strip's ring, PoCL's loop over work-items) then spread over more pixels.
-  // On an 8-lane AVX2 device 16 pixels took blur_strips 4.8 -> 2.8 ms and
-  // distance_rows 2.1 -> 1.3 a frame at 640x480.
   p.pixels_per_item = 1;
   while (cpu && p.pixels_per_item < 16 && p.pixels_per_item <= d.native_int_width) p.pixels_per_item *= 2;
   if (narrow) p.pixels_per_item = std::max(2, p.pixels_per_item / 2);

@@ -1,6 +1,6 @@
 #pragma once
-// The SIMD width of this build: xsimd's best instruction set among those the
-// compiler flags enable (cmake/SimdArch.cmake chooses them at configure time).
+// The SIMD width of this copy of simd/ (isa.hpp): xsimd's best instruction
+// set among those its compiler flags enable (cmake/SimdTargets.cmake).
 #include <cstdint>
 #include <xsimd/xsimd.hpp>
 

@@ -22,8 +22,7 @@ namespace thinobs {
 struct EdgeParams {
   // px: the finer Gaussian. REBVO's 1.78 puts a thin line's two crossings
   // about 2 px outside it (the DoG's halo grows with the blur), at the edge
-  // of the 2 px that EVAL.md and a robot allow; 1.2 keeps them within it
-  // (RESULTS.md: 1.2 to 1.78 on the standard set and the Middlebury pair).
+  // of the 2 px that EVAL.md and a robot allow; 1.2 keeps them within it.
   double sigma0 = 1.2;
   double sigma_ratio = 1.2599;  // the coarser Gaussian's sigma over sigma0
   double high_threshold = 8.0;  // gradient magnitude of a strong edge [grey levels / px]

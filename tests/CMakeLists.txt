@@ -97,9 +97,15 @@ add_test(NAME cli_device_needs_opencl
   COMMAND thinobs_cli run ${CMAKE_CURRENT_SOURCE_DIR}/data/broken-sequence -o ${CMAKE_BINARY_DIR}/test-tmp/device-out --device 0:0)
 set_tests_properties(cli_device_needs_opencl PROPERTIES PASS_REGULAR_EXPRESSION "--device: names an OpenCL device: it needs --backend opencl")
 
-# The OpenCL devices --device can name (PoCL's CPU device where tools/scripts/setup.sh installed it).
+# The OpenCL devices --device can name (PoCL's CPU device where tools/scripts/setup.sh
+# installed it), or that there is no OpenCL in this build.
 add_test(NAME cli_devices COMMAND thinobs_cli devices)
-set_tests_properties(cli_devices PROPERTIES PASS_REGULAR_EXPRESSION "[0-9]+:[0-9]+  .*compute units"
+if(THINOBS_OPENCL_BUILT)
+  set(devices_regex "[0-9]+:[0-9]+  .*compute units")
+else()
+  set(devices_regex "built without it")
+endif()
+set_tests_properties(cli_devices PROPERTIES PASS_REGULAR_EXPRESSION "${devices_regex}"
   ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
 
 # One binary for AVX2 and AVX-512 machines: the simd copies' instructions stay in them.
@@ -117,4 +123,22 @@ if(NOT THINOBS_SANITIZE)
             ${CMAKE_BINARY_DIR}/test-tmp/install $<BOOL:${BUILD_SHARED_LIBS}>)
   set_tests_properties(install_and_link_the_package PROPERTIES TIMEOUT 900
     PASS_REGULAR_EXPRESSION "alarms equal thinobs run's" ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+endif()
+
+# A shared library links only what its build has in it (no libOpenCL without
+# OpenCL, no OpenMP runtime without OpenMP).
+if(BUILD_SHARED_LIBS)
+  set(unwanted "")
+  if(NOT THINOBS_OPENCL_BUILT)
+    list(APPEND unwanted libOpenCL)
+  endif()
+  if(NOT THINOBS_OPENMP_BUILT)
+    list(APPEND unwanted libgomp libomp)
+  endif()
+  if(unwanted)
+    list(JOIN unwanted "|" unwanted_regex)
+    add_test(NAME library_links_only_what_it_is_built_with COMMAND ldd $<TARGET_FILE:thinobs>)
+    set_tests_properties(library_links_only_what_it_is_built_with PROPERTIES
+      FAIL_REGULAR_EXPRESSION "${unwanted_regex}" PASS_REGULAR_EXPRESSION "libopencv_core")
+  endif()
 endif()

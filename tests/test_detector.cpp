@@ -327,8 +327,8 @@ TEST(Detector, CountsWhatTheStereoSearchGaveEachEdge) {
 }
 
 // The search's work is bounded by the image, never by a calibration value: a
-// baseline of 6,000 km (the rig's bound raised) once hung the search (issue
-// 29). The row is the limit, and the pair is searched like any other.
+// baseline of 6,000 km (the rig's bound raised) must not hang the search.
+// The row is the limit, and the pair is searched like any other.
 TEST(Detector, AnAbsurdBaselineSearchesNoMoreThanTheRow) {
   StereoInput in;
   RectifiedGeometry g;

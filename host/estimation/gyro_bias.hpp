@@ -17,7 +17,7 @@
 // wrong rotation.
 //
 // The edges' error is not always noise: a view of the floor alone pulls the
-// pitch the same way frame after frame (RESULTS.md, white_wall), and the
+// pitch the same way frame after frame (white_wall), and the
 // edges alone cannot tell that pull from a bias. Gravity can, for the two
 // axes it sees (pitch and roll): the up direction carried by the corrected
 // gyro drifts off the accelerometer's (the wheels' acceleration taken out) by

@@ -33,7 +33,7 @@ struct Normal {
 // (the texture within the radius) under a pose that pulls it back in, and
 // cost less there than unmatched at the true pose. As a robot drives
 // forward the floor's edges leave through the bottom; counted, they pulled
-// the step short by 2.4 % on white_wall (RESULTS.md, motion).
+// the step short.
 void add_edges(const TrackedEdge* begin, const TrackedEdge* end, const EdgeMap& new_edges, const DistanceField& field,
                const RectifiedGeometry& g, const Eigen::Isometry3d& T, const Eigen::Isometry3d& T_prior,
                const TrackerParams& p, Normal& n) {
@@ -128,7 +128,7 @@ Eigen::Matrix3d translation_information(const MotionPrior& prior, const TrackerP
 // the number of cores (on one when the backend's own threads have them).
 Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges, const DistanceField& field,
                  const RectifiedGeometry& g, const Eigen::Isometry3d& T, const MotionPrior& prior,
-                 const TrackerParams& p, bool threads) {
+                 const TrackerParams& p, [[maybe_unused]] bool threads) {  // unused without OpenMP
   constexpr int kParts = 16;
   std::array<Normal, kParts> parts;
   const std::size_t n_edges = edges.size();

@@ -27,8 +27,8 @@ struct TrackerParams {
   double search_radius_px = 10;
   // Robust weight: quadratic within, linear beyond. About twice a match's
   // noise (matched residuals' rms 0.8-1.1 px, temporal_sigma_px 0.5): edges
-  // whose map depth is off pull the step less (RESULTS.md: at 2 px, tracking
-  // on the map's depths shortened a forward step by 4 %, on the true ones not).
+  // whose map depth is off pull the step less (at 2 px, tracking on the
+  // map's depths shortened a forward step, on the true ones not).
   double huber_px = 1;
   double max_angle_deg = 45;       // gradient directions of a match agree within this
   // Noise of Eq. 2's priors per frame: what odometry or a gyro measured, and
@@ -69,8 +69,8 @@ struct TrackerParams {
   // Noise of odometry's translation over a frame. Wheels measure the step's
   // length worst (their radius, slip: a scale error of a few % that lasts the
   // run), so along the step it is left loose for the edges to measure
-  // (RESULTS.md, motion against the ground truth: the wheels' scale error was
-  // stereo's end drift). Across the step it stays at 2 mm: loosened, the
+  // (held tight, the wheels' scale error became stereo's drift). Across
+  // the step it stays at 2 mm: loosened, the
   // vertical trades with the pitch and a gyro's bias is learnt worse
   // (Detector.LearnsTheGyroBiasAndTracksTheTrueRotation).
   double prior_translation_sigma = 0.002;  // m: across the step

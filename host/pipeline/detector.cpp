@@ -141,7 +141,7 @@ void Detector::stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right
   // A shallow edge's neighbouring rows hold the same edge shifted along
   // them, placed on its own row by an extrapolation its slope makes long:
   // on a horizontal cable they made candidates at several places, and no
-  // measurement (the demo's cable at 12,000 edges: hit rate 0.75 without them, 0.06 with).
+  // measurement.
   SearchParams params = config_.search;
   params.max_listed = config_.stereo_max_listed;
   const std::size_t K = static_cast<std::size_t>(params.max_listed);
@@ -229,11 +229,10 @@ Detector::Baseline Detector::baseline_to(PastFrame& earlier, const Eigen::Isomet
   // The search takes the motion as exact; the length of its translation is
   // not. A temporal depth scales with it, and the tracker takes its steps
   // from those depths: left out, a step tracked short makes the depths near
-  // and those depths the next steps short, frame after frame (RESULTS.md,
-  // motion: a catenary's floor 4 % near, its path 4.6 % short). So each match's
-  // position counts that length's variance too. Only the length: the
+  // and those depths the next steps short, frame after frame. So each
+  // match's position counts that length's variance too. Only the length: the
   // translation's whole covariance, counted as independent from edge to
-  // edge, blurred the near obstacles' depths (hit rate 0.965 -> 0.937).
+  // edge, blurred the near obstacles' depths.
   // b = v' = -R^T t, in the earlier frame's axes.
   out.length_covariance.setZero();
   if (out.T.translation().norm() > 1e-4) {
@@ -595,9 +594,9 @@ Detector::Step Detector::track_step(const StereoInput& frame, FrameResult& r) {
 // image. Stereo: edges whose depth has been matched again in a later frame
 // carry it first. A first match searched the whole row, and a wrong one there
 // is more often nearer than the truth (most of the row lies at larger
-// disparities than most of a scene): such edges shortened the tracked forward
-// step by 17 % on catenary_light, the confirmed ones not. The others fill
-// what is left of the tracker's budget.
+// disparities than most of a scene): such edges shortened the tracked
+// forward step, the confirmed ones not. The others fill what is left of the
+// tracker's budget.
 void Detector::select_tracked_edges() {
   tracked_.clear();
   unconfirmed_.clear();

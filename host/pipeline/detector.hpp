@@ -45,7 +45,7 @@ struct MonoParams {
   int effective_edges = 10;
   // Odometry's translation noise [m], along the step as across it
   // (tracker.prior_*_sigma). It is mono's only scale: loosened as stereo's
-  // is, the vague depths dragged it (docs/RESULTS.md, motion).
+  // is, the vague depths dragged it.
   double translation_sigma = 0.002;
   int temporal_frames = 10;       // the temporal search looks this many frames back
   int temporal_long_frames = 10;  // DetectorConfig::temporal_long_frames
@@ -107,7 +107,7 @@ struct DetectorConfig {
   // Stereo: the temporal search looks this many frames back (the paper: 1).
   // Edges along the baseline get their depth from it alone, and forward
   // motion gives them little parallax per frame; 4 frames at 20 Hz are 0.2 s
-  // (RESULTS.md: more frames add drift, fewer lose cables).
+  // (more frames add drift, fewer lose cables).
   int temporal_frames = 4;
   // ... and twice, four times as far, up to this many frames, for the edges
   // whose flow across themselves at the shorter baseline is under
@@ -120,8 +120,8 @@ struct DetectorConfig {
   // places (stereo_places: a repeated texture along the segment) they
   // measure nothing, as in the stereo search, and more than listed are
   // ambiguous. 0: their mean and spread are the measurement. Stereo keeps 0:
-  // its new edges come from the right view, and listing measured even
-  // (std completeness at 1 px 0.617 -> 0.622, val 0.339 -> 0.334).
+  // its new edges come from the right view, and listing gained on the
+  // standard set what it lost on the validation set.
   int temporal_max_listed = 0;
   // [1/m]: the depths the temporal search looks over for a new edge (20 m to
   // 0.25 m); a stereo edge with a depth follows it as near as max_rho.

@@ -11,17 +11,14 @@
 // obstacle's outline comes into view piece by piece and its far-off depths
 // are vaguer (a horizontal cable's most of all): growth marks those pieces
 // once the rest of it is confirmed. The alarm and the nearest obstacle come
-// from Algorithm 1's labels only, so they stay on their evidence
-// (RESULTS.md: on the standard set label recall 0.73 -> 0.78, precision
-// 0.94 -> 0.93, alarms unchanged).
+// from Algorithm 1's labels only, so they stay on their evidence.
 //
 // "Certain" is a bound on the depth's sigma in metres (sigma_rho / rho^2),
 // where the paper bounds the inverse depth's (sigma_th): whether an edge lies
 // in S is a question in metres, and a fixed sigma_rho asks 4.5 times more of
 // an edge at 0.7 m than of one at 1.5 m. The default, 0.11 m, is the paper's
 // sigma_th of 0.05 1/m at S's far end (1.5 m); nearer edges may be less
-// certain in inverse depth (RESULTS.md: on the standard set label recall
-// 0.64 -> 0.71, hit rate 0.92 -> 0.95, false alarms 1.5 % both).
+// certain in inverse depth (docs/DETECTOR.md step 7).
 #include <opencv2/core.hpp>
 #include <vector>
 

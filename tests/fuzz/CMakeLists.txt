@@ -5,7 +5,7 @@
 set(THINOBS_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzz test runs")
 foreach(name csv sensor_yaml pfm config)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
-  target_link_libraries(fuzz_${name} PRIVATE thinobs)
+  target_link_libraries(fuzz_${name} PRIVATE thinobs_tools)  # the PFM reader is a tool's
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   thinobs_warnings(fuzz_${name})
   set(work ${CMAKE_BINARY_DIR}/fuzz-corpus/${name})

@@ -3,9 +3,11 @@
 # missing, configures and builds (Release), then runs what was asked:
 #   tools/scripts/setup.sh demo   build and run `thinobs demo`
 #   tools/scripts/setup.sh test   build and run the whole test suite with ctest, then
-#                         the suite again built with clang under AddressSanitizer
-#                         and UndefinedBehaviorSanitizer, with the readers' fuzz
-#                         targets (into build-sanitize/, SANITIZE_BUILD_DIR=...)
+#                         the suite again as a shared library without OpenCL and
+#                         OpenMP (build-lean/, LEAN_BUILD_DIR=...), and built with
+#                         clang under AddressSanitizer and UndefinedBehaviorSanitizer,
+#                         with the readers' fuzz targets (build-sanitize/,
+#                         SANITIZE_BUILD_DIR=...)
 #   tools/scripts/setup.sh build  build only
 # The build goes to ./build (override with BUILD_DIR=...).
 set -euo pipefail
@@ -41,6 +43,12 @@ case "$what" in
   demo) "$build/thinobs" demo -o thinobs-demo ;;
   test)
     ctest --test-dir "$build" -j "$(nproc)" --output-on-failure
+    # The library as a robot might build it: shared, without OpenCL and OpenMP.
+    lean=${LEAN_BUILD_DIR:-build-lean}
+    cmake -S . -B "$lean" -DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=ON -DTHINOBS_WITH_OPENCL=OFF \
+      -DTHINOBS_WITH_OPENMP=OFF -DTHINOBS_BUILD_BENCH=OFF -DTHINOBS_TEST_SEQUENCES="$(cd "$build" && pwd)/test-tmp/sequences"
+    cmake --build "$lean" -j "$(nproc)"
+    ctest --test-dir "$lean" -j "$(nproc)" --output-on-failure
     sanitize=${SANITIZE_BUILD_DIR:-build-sanitize}
     CC=clang-14 CXX=clang++-14 cmake -S . -B "$sanitize" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DTHINOBS_SANITIZE=ON -DTHINOBS_FUZZ=ON -DTHINOBS_BUILD_BENCH=OFF -DTHINOBS_TEST_SEQUENCES="$(cd "$build" && pwd)/test-tmp/sequences"
