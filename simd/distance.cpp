@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <climits>
 
-#include "stages/candidates.hpp"
 #include "simd/lanes.hpp"
+#include "stages/candidates.hpp"
 
 namespace thinobs::simd {
 inline namespace THINOBS_SIMD_ISA {

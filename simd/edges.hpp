@@ -4,9 +4,9 @@
 // the reference's bit for bit (tests/test_simd.cpp).
 #include <vector>
 
-#include "stages/stages.hpp"
-#include "simd/per_thread.hpp"
 #include "simd/isa.hpp"
+#include "simd/per_thread.hpp"
+#include "stages/stages.hpp"
 
 namespace thinobs::simd {
 inline namespace THINOBS_SIMD_ISA {

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <limits>
 
-#include "stages/candidates.hpp"
 #include "simd/lanes.hpp"
+#include "stages/candidates.hpp"
 
 namespace thinobs::simd {
 inline namespace THINOBS_SIMD_ISA {

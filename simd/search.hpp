@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "stages/stages.hpp"
-#include "simd/per_thread.hpp"
 #include "simd/isa.hpp"
+#include "simd/per_thread.hpp"
+#include "stages/stages.hpp"
 
 namespace thinobs::simd {
 inline namespace THINOBS_SIMD_ISA {

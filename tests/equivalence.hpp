@@ -20,11 +20,11 @@
 #include <random>
 
 #include "fixtures.hpp"
-#include "host/pipeline/backends.hpp"
 #include "host/io/csv.hpp"
+#include "host/pipeline/backends.hpp"
+#include "tools/console.hpp"
 #include "tools/io/pfm.hpp"
 #include "tools/run.hpp"
-#include "tools/console.hpp"
 
 namespace thinobs::test {
 

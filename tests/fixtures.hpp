@@ -7,8 +7,8 @@
 #include <unistd.h>
 #include <string>
 
-#include "host/io/sequence.hpp"
 #include "host/estimation/motion_prior.hpp"
+#include "host/io/sequence.hpp"
 #include "tools/synth/sequence_writer.hpp"
 
 namespace thinobs::test {

@@ -9,8 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "fixtures.hpp"
-#include "host/pipeline/detector.hpp"
 #include "host/build_config.hpp"
+#include "host/pipeline/detector.hpp"
 #include "kernels/backend.hpp"
 
 namespace {

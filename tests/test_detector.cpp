@@ -11,11 +11,11 @@
 
 #include "fixtures.hpp"
 #include "host/io/csv.hpp"
+#include "tools/console.hpp"
+#include "tools/eval/evaluate.hpp"
 #include "tools/io/pfm.hpp"
 #include "tools/io/results.hpp"
-#include "tools/eval/evaluate.hpp"
 #include "tools/run.hpp"
-#include "tools/console.hpp"
 
 using namespace thinobs;
 namespace fs = std::filesystem;

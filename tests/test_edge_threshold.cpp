@@ -4,8 +4,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "host/pipeline/backends.hpp"
 #include "host/estimation/edge_threshold.hpp"
+#include "host/pipeline/backends.hpp"
 
 using namespace thinobs;
 

@@ -4,11 +4,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fixtures.hpp"
-#include "tools/io/pfm.hpp"
-#include "tools/io/results.hpp"
 #include "host/io/sequence.hpp"
 #include "tools/eval/evaluate.hpp"
 #include "tools/eval/thin_structures.hpp"
+#include "tools/io/pfm.hpp"
+#include "tools/io/results.hpp"
 
 using namespace thinobs;
 using namespace thinobs::eval;

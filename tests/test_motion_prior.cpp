@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "fixtures.hpp"
-#include "host/io/sequence.hpp"
 #include "host/estimation/motion_prior.hpp"
+#include "host/io/sequence.hpp"
 
 using namespace thinobs;
 

@@ -4,11 +4,11 @@
 
 #include "fixtures.hpp"
 #include "host/io/csv.hpp"
-#include "tools/io/pfm.hpp"
 #include "tools/baseline/sgbm.hpp"
+#include "tools/console.hpp"
 #include "tools/eval/evaluate.hpp"
 #include "tools/import_middlebury.hpp"
-#include "tools/console.hpp"
+#include "tools/io/pfm.hpp"
 
 using namespace thinobs;
 namespace fs = std::filesystem;

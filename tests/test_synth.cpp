@@ -5,8 +5,8 @@
 
 #include "fixtures.hpp"
 #include "host/io/csv.hpp"
-#include "tools/io/pfm.hpp"
 #include "host/io/sequence.hpp"
+#include "tools/io/pfm.hpp"
 #include "tools/synth/render.hpp"
 #include "tools/synth/scenes.hpp"
 #include "tools/synth/sensors.hpp"

@@ -11,11 +11,11 @@
 #include <iostream>
 #include <random>
 
-#include "host/pipeline/backends.hpp"
-#include "tools/io/pfm.hpp"
-#include "host/io/sequence.hpp"
 #include "host/estimation/motion_prior.hpp"
 #include "host/estimation/tracker.hpp"
+#include "host/io/sequence.hpp"
+#include "host/pipeline/backends.hpp"
+#include "tools/io/pfm.hpp"
 
 using namespace thinobs;
 

@@ -4,11 +4,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
-#include "host/report.hpp"
 #include "host/io/csv.hpp"
-#include "tools/io/pfm.hpp"
 #include "host/io/sensor_yaml.hpp"
+#include "host/report.hpp"
 #include "tools/eval/thin_structures.hpp"
+#include "tools/io/pfm.hpp"
 
 namespace thinobs {
 namespace fs = std::filesystem;

@@ -3,14 +3,14 @@
 #include <fstream>
 #include <iostream>
 
-#include "tools/console.hpp"
-#include "host/pipeline/config.hpp"
-#include "host/report.hpp"
 #include "host/build_config.hpp"
-#include "kernels/backend.hpp"
 #include "host/io/sensor_yaml.hpp"
 #include "host/io/sequence.hpp"
+#include "host/pipeline/config.hpp"
+#include "host/report.hpp"
+#include "kernels/backend.hpp"
 #include "tools/baseline/sgbm.hpp"
+#include "tools/console.hpp"
 #include "tools/demo.hpp"
 #include "tools/eval/evaluate.hpp"
 #include "tools/import_middlebury.hpp"

@@ -2,8 +2,8 @@
 
 #include <map>
 
-#include "tools/io/results.hpp"
 #include "host/estimation/motion_prior.hpp"
+#include "tools/io/results.hpp"
 
 namespace thinobs::cli {
 namespace fs = std::filesystem;

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <functional>
 
-#include "host/pipeline/detector.hpp"
 #include "host/io/sequence.hpp"
+#include "host/pipeline/detector.hpp"
 #include "tools/console.hpp"
 
 namespace thinobs::cli {

@@ -8,9 +8,9 @@
 #include <fstream>
 #include <string>
 
-#include "tools/console.hpp"
-#include "host/pipeline/detector.hpp"
 #include "host/io/sequence.hpp"
+#include "host/pipeline/detector.hpp"
+#include "tools/console.hpp"
 
 namespace {
 

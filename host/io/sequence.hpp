@@ -10,8 +10,8 @@
 #include <optional>
 #include <vector>
 
-#include "host/report.hpp"
 #include "host/io/rectify.hpp"
+#include "host/report.hpp"
 #include "host/types.hpp"
 
 namespace thinobs {

@@ -1,6 +1,6 @@
 #include "host/pipeline/detector.hpp"
-#include "host/pipeline/config.hpp"
 #include "host/estimation/image_noise.hpp"
+#include "host/pipeline/config.hpp"
 
 #include <algorithm>
 #include <cmath>

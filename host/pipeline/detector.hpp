@@ -15,14 +15,14 @@
 #include <string>
 #include <vector>
 
-#include "host/pipeline/backends.hpp"
 #include "host/estimation/edge_threshold.hpp"
 #include "host/estimation/gyro_bias.hpp"
-#include "host/pipeline/labelling.hpp"
 #include "host/estimation/motion_prior.hpp"
+#include "host/estimation/tracker.hpp"
+#include "host/pipeline/backends.hpp"
+#include "host/pipeline/labelling.hpp"
 #include "host/pipeline/sonar_alarm.hpp"
 #include "host/pipeline/stereo_match.hpp"
-#include "host/estimation/tracker.hpp"
 #include "host/pipeline/vision_check.hpp"
 
 namespace thinobs {

@@ -3,8 +3,8 @@
 #include <chrono>
 #include <cmath>
 
-#include "tools/io/results.hpp"
 #include "host/pipeline/sonar_alarm.hpp"
+#include "tools/io/results.hpp"
 
 namespace thinobs::baseline {
 

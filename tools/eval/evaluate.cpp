@@ -4,9 +4,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "host/io/csv.hpp"
+#include "host/io/sequence.hpp"
 #include "tools/io/pfm.hpp"
 #include "tools/io/results.hpp"
-#include "host/io/sequence.hpp"
 
 namespace thinobs::eval {
 namespace fs = std::filesystem;

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "host/report.hpp"
-#include "tools/eval/metrics.hpp"
 #include "tools/console.hpp"
+#include "tools/eval/metrics.hpp"
 
 namespace thinobs::eval {
 

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
-#include "host/report.hpp"
 #include "host/io/csv.hpp"
-#include "tools/io/pfm.hpp"
 #include "host/io/sensor_yaml.hpp"
+#include "host/report.hpp"
+#include "tools/io/pfm.hpp"
 
 namespace thinobs::synth {
 namespace fs = std::filesystem;
