@@ -57,6 +57,27 @@ thinobs_optional(OPENMP OpenMP COMPONENTS CXX)
 if(NOT THINOBS_OPENMP_BUILT)
   add_compile_options(-Wno-unknown-pragmas)  # the `#pragma omp` loops run serially
 endif()
+# The commit this build is from, for `thinobs --version` and summary.json
+# (configured again when the checkout's HEAD moves; "unknown" outside git).
+set(THINOBS_GIT_COMMIT "unknown")
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE THINOBS_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --git-path HEAD --symbolic-full-name HEAD
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE git_head_files ERROR_QUIET)
+  string(REGEX REPLACE "\n" ";" git_head_files "${git_head_files}")
+  foreach(f IN LISTS git_head_files)
+    foreach(candidate ${PROJECT_SOURCE_DIR}/${f} ${PROJECT_SOURCE_DIR}/.git/${f})
+      if(EXISTS ${candidate} AND NOT IS_DIRECTORY ${candidate})
+        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${candidate})
+      endif()
+    endforeach()
+  endforeach()
+  if(NOT THINOBS_GIT_COMMIT)
+    set(THINOBS_GIT_COMMIT "unknown")
+  endif()
+endif()
 configure_file(cmake/build_config.hpp.in ${PROJECT_BINARY_DIR}/generated/host/build_config.hpp @ONLY)
 
 # The library a robot links: data types, the sequence reader, rectification,

@@ -83,6 +83,12 @@ else()
 endif()
 
 add_test(NAME cli_help COMMAND thinobs_cli --help)
+# A bare `thinobs` prints the help (and succeeds); --version names the build.
+add_test(NAME cli_bare_prints_the_help COMMAND thinobs_cli)
+set_tests_properties(cli_bare_prints_the_help PROPERTIES PASS_REGULAR_EXPRESSION "Usage: thinobs .*SUBCOMMAND")
+add_test(NAME cli_version COMMAND thinobs_cli --version)
+set_tests_properties(cli_version PROPERTIES
+  PASS_REGULAR_EXPRESSION "thinobs [0-9]+\\.[0-9]+\\.[0-9]+ \\(commit ([0-9a-f]+|unknown)\\)")
 add_test(NAME cli_synth_list COMMAND thinobs_cli synth --list)
 set_tests_properties(cli_synth_list PROPERTIES PASS_REGULAR_EXPRESSION "white_wall")
 

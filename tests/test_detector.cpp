@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "fixtures.hpp"
+#include "host/build_config.hpp"
 #include "host/io/csv.hpp"
 #include "tools/console.hpp"
 #include "tools/eval/evaluate.hpp"
@@ -97,6 +98,28 @@ TEST(Detector, PoleGetsAccurateDepthsAndAnAlarmBeforeItIsReached) {
   for (const auto& [outcome, count] : stereo["propagated"].items()) propagated += count.get<double>();
   EXPECT_GT(propagated, new_edges);
   EXPECT_GT(stereo["propagated"]["measured"].get<double>(), 0.5 * propagated);
+}
+
+// summary.json says which build ran, with what configuration, and how each
+// stage's time spread over the frames.
+TEST(Detector, TheSummaryNamesTheBuildTheConfigurationAndEachStagesSpread) {
+  const Sequence seq = Sequence::open(test::data_dir() / "euroc-v1-01-excerpt");
+  const fs::path out = test::scratch("det_summary_build");
+  cli::RunOptions o;
+  o.config.labels.t_th = 3;  // not the default: the summary must hold the configuration used
+  ASSERT_GT(cli::run_detector(seq, out, o), 0);
+  std::ifstream in(out / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("version").get<std::string>(), THINOBS_VERSION);
+  EXPECT_FALSE(j.at("commit").get<std::string>().empty());
+  EXPECT_EQ(j.at("configuration").at("labels").at("t_th").get<int>(), 3);
+  EXPECT_EQ(j.at("configuration").at("mode").get<std::string>(), "stereo");
+  for (const char* stage : {"edges", "distance", "tracking", "stereo", "total"}) {
+    const auto& s = j.at("ms_spread").at(stage);
+    EXPECT_LE(s.at("median").get<double>(), s.at("p95").get<double>()) << stage;
+    EXPECT_LE(s.at("p95").get<double>(), s.at("max").get<double>()) << stage;
+  }
+  EXPECT_GT(j.at("ms_spread").at("total").at("median").get<double>(), 0);
 }
 
 TEST(Detector, NoAlarmInTheObstacleFreeCorridor) {

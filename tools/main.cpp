@@ -9,6 +9,7 @@
 #include "host/pipeline/config.hpp"
 #include "host/report.hpp"
 #include "kernels/backend.hpp"
+#include "simd/backend.hpp"
 #include "tools/baseline/sgbm.hpp"
 #include "tools/console.hpp"
 #include "tools/demo.hpp"
@@ -45,10 +46,21 @@ int eval_command(const std::vector<std::string>& args, bool set, const std::stri
   return 0;
 }
 
+// `thinobs --version`: what a bug report needs to name the build.
+std::string version_text() {
+  std::string sets;
+  for (const std::string& s : simd_instruction_sets()) sets += (sets.empty() ? "" : ", ") + s;
+  return std::string("thinobs ") + THINOBS_VERSION + " (commit " + THINOBS_GIT_COMMIT + ")\nsimd: " +
+         simd_instruction_sets().front() + " (this CPU runs: " + sets + ")\nopencl: " +
+         (THINOBS_WITH_OPENCL ? "built in" : "not built") + "\nopenmp: " + (THINOBS_WITH_OPENMP ? "built in" : "not built");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"thinobs: thin-obstacle detection for mobile robots (wires, cables, branches)"};
+  app.name("thinobs");
+  app.set_version_flag("--version", version_text());
   app.require_subcommand(1);
 
   // synth
@@ -109,6 +121,10 @@ int main(int argc, char** argv) {
   std::string demo_out = "thinobs-demo";
   demo_cmd->add_option("-o,--out", demo_out, "output folder");
 
+  if (argc == 1) {  // no command: the help, not an error
+    std::cout << app.help();
+    return 0;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,8 +1,16 @@
 #include "tools/run.hpp"
 
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
 #include <map>
 
+#include "host/build_config.hpp"
 #include "host/estimation/motion_prior.hpp"
+#include "host/pipeline/config.hpp"
 #include "tools/io/results.hpp"
 
 namespace thinobs::cli {
@@ -14,6 +22,34 @@ nlohmann::json per_frame(const StereoOutcomes& sum, double frames) {
   return {{"no_candidate", sum.no_candidate / frames}, {"over_listed", sum.over_listed / frames},
           {"unlike", sum.unlike / frames},             {"ambiguous", sum.ambiguous / frames},
           {"measured", sum.measured / frames}};
+}
+
+// A stage's time over the frames: median, 95th percentile and maximum [ms].
+nlohmann::json spread(std::vector<double> ms) {
+  if (ms.empty()) return nullptr;
+  std::sort(ms.begin(), ms.end());
+  const auto at = [&](double q) { return ms[static_cast<std::size_t>(std::lround(q * static_cast<double>(ms.size() - 1)))]; };
+  return {{"median", at(0.5)}, {"p95", at(0.95)}, {"max", ms.back()}};
+}
+
+// The configuration as summary.json holds it: config_yaml's sections and
+// keys, numbers as numbers.
+nlohmann::json configuration_json(const DetectorConfig& config) {
+  std::function<nlohmann::json(const YAML::Node&)> convert = [&](const YAML::Node& n) -> nlohmann::json {
+    if (n.IsMap()) {
+      nlohmann::json o = nlohmann::json::object();
+      for (const auto& kv : n) o[kv.first.as<std::string>()] = convert(kv.second);
+      return o;
+    }
+    const std::string text = n.as<std::string>();
+    char* end = nullptr;
+    const long long i = std::strtoll(text.c_str(), &end, 10);
+    if (!text.empty() && end == text.c_str() + text.size()) return i;
+    const double v = std::strtod(text.c_str(), &end);
+    if (!text.empty() && end == text.c_str() + text.size()) return v;
+    return text;
+  };
+  return convert(YAML::Load(config_yaml(config)));
 }
 
 }  // namespace
@@ -71,6 +107,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
   Eigen::Isometry3d chained_prior = Eigen::Isometry3d::Identity(), last_prior_step = Eigen::Isometry3d::Identity();
   double last_prior_dt = 0;
   int prior_steps_filled = 0;
+  std::vector<StageTimes> frame_ms;  // each frame's, for their spread
   FrameResult r;  // reused: its edge buffer is kept from frame to frame
   for (std::size_t i = 0; i < seq.frame_count(); ++i) {
     const auto frame = seq.load(i);
@@ -127,6 +164,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     writer.write(row, disparity, sigma, obstacle,
                  opt.overlay ? draw_overlay(frame->left, disparity, obstacle, row, g.disparity_scale() / opt.config.volume.z_min)
                              : cv::Mat());
+    frame_ms.push_back(r.ms);
     sum.edges += r.ms.edges, sum.distance += r.ms.distance, sum.tracking += r.ms.tracking, sum.stereo += r.ms.stereo;
     sum.temporal += r.ms.temporal;
     sum.mapping += r.ms.mapping, sum.labelling += r.ms.labelling, sum.total += r.ms.total;
@@ -142,8 +180,16 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
   const Eigen::Vector3d end_error = chained.inverse().translation() - chained_truth.inverse().translation();
   const double end_drift = end_error.norm();
   const double prior_end_drift = (chained_prior.inverse().translation() - chained_truth.inverse().translation()).norm();
+  const auto stage_spread = [&](double StageTimes::*stage) {
+    std::vector<double> ms;
+    for (const StageTimes& t : frame_ms) ms.push_back(t.*stage);
+    return spread(std::move(ms));
+  };
   writer.write_summary({
       {"method", "thinobs"},
+      {"version", THINOBS_VERSION},
+      {"commit", THINOBS_GIT_COMMIT},
+      {"configuration", configuration_json(opt.config)},
       {"mode", opt.config.mode == Mode::stereo ? "stereo" : "mono"},
       {"backend", detector.backend().name()},
       {"device", detector.backend().device()},
@@ -165,6 +211,15 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
         {"stereo", sum.stereo / n},
         {"labelling", sum.labelling / n},
         {"total", sum.total / n}}},
+      {"ms_spread",
+       {{"edges", stage_spread(&StageTimes::edges)},
+        {"distance", stage_spread(&StageTimes::distance)},
+        {"tracking", stage_spread(&StageTimes::tracking)},
+        {"propagation", stage_spread(&StageTimes::mapping)},
+        {"temporal", stage_spread(&StageTimes::temporal)},
+        {"stereo", stage_spread(&StageTimes::stereo)},
+        {"labelling", stage_spread(&StageTimes::labelling)},
+        {"total", stage_spread(&StageTimes::total)}}},
       {"fps", sum.total > 0 ? 1000.0 * written / sum.total : 0.0},
       {"motion",
        steps ? nlohmann::json{{"steps", steps},
