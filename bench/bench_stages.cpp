@@ -10,23 +10,12 @@
 #include <vector>
 
 #include "bench/frames.hpp"
-#include "host/build_config.hpp"
 #include "host/pipeline/backends.hpp"
 #include "host/pipeline/detector.hpp"
-#include "kernels/backend.hpp"
-#include "simd/backend.hpp"
 
 using namespace thinobs;
 
 namespace {
-
-std::unique_ptr<Backend> backend_named(const std::string& name) {
-  if (name.rfind("simd:", 0) == 0) return make_simd_backend(name.substr(5));
-#if THINOBS_WITH_OPENCL
-  if (name == "opencl") return make_opencl_backend("");
-#endif
-  return make_backend(name);
-}
 
 struct StageInput {
   cv::Mat1b left, right;
@@ -61,7 +50,7 @@ void BM_Stage(benchmark::State& state, Stage stage, const std::string& backend_n
   const StageInput& in = stage_input(w, h);
   std::unique_ptr<Backend> backend;
   try {
-    backend = backend_named(backend_name);
+    backend = make_named_backend(backend_name);
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return;
@@ -88,9 +77,7 @@ void BM_Stage(benchmark::State& state, Stage stage, const std::string& backend_n
 
 // Registered at start-up: the simd copies are those this CPU runs.
 const bool registered = [] {
-  std::vector<std::string> backends{"ref"};
-  for (const std::string& isa : simd_instruction_sets()) backends.push_back("simd:" + isa);
-  if (THINOBS_WITH_OPENCL) backends.emplace_back("opencl");
+  const std::vector<std::string> backends = backends_here();
   const std::pair<const char*, Stage> stages[] = {{"edges", Stage::edges}, {"distance", Stage::distance}, {"search", Stage::search}};
   for (const auto& [stage_name, stage] : stages)
     for (const std::string& b : backends)

@@ -1,11 +1,10 @@
 // The simd backend of each instruction set built in and the OpenCL backend
 // against the reference, stage by stage and end to end (tests/equivalence.hpp
 // says why the tolerance is none).
+#include <algorithm>
 #include <random>
 
 #include "equivalence.hpp"
-#include "host/build_config.hpp"
-#include "kernels/backend.hpp"
 #include "simd/backend.hpp"
 
 using namespace thinobs;
@@ -13,21 +12,12 @@ using namespace thinobs::test;
 
 namespace {
 
-// The backend itself, never make_backend's fallback: an OpenCL test without
-// OpenCL fails, saying why. "simd:ISA" is that instruction set's copy.
-std::unique_ptr<Backend> backend_named(const std::string& name) {
-#if THINOBS_WITH_OPENCL
-  if (name == "opencl") return make_opencl_backend("");
-#endif
-  if (name.rfind("simd:", 0) == 0) return make_simd_backend(name.substr(5));
-  return make_backend(name);
-}
-
-// What this build and this CPU can test: every simd copy it runs, and OpenCL when built in.
+// Every backend but the reference: each simd copy this CPU runs, and OpenCL
+// when built in. Each is made by make_named_backend, never a fallback: an
+// OpenCL test without OpenCL fails, saying why.
 std::vector<std::string> tested_backends() {
-  std::vector<std::string> names;
-  for (const std::string& isa : simd_instruction_sets()) names.push_back("simd:" + isa);
-  if (THINOBS_WITH_OPENCL) names.emplace_back("opencl");
+  std::vector<std::string> names = backends_here();
+  names.erase(std::remove(names.begin(), names.end(), std::string("ref")), names.end());
   return names;
 }
 
@@ -35,7 +25,7 @@ class Equivalence : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
     ref_ = make_backend("ref");
-    ASSERT_NO_THROW(tested_ = backend_named(GetParam()));
+    ASSERT_NO_THROW(tested_ = make_named_backend(GetParam()));
     std::cout << GetParam() << " on " << tested_->device() << "\n";
   }
   std::unique_ptr<Backend> ref_, tested_;
