@@ -29,7 +29,7 @@ include(cmake/Sanitizers.cmake)
 add_compile_options(-ffp-contract=off)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d video)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d video videoio)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 find_package(xsimd 8 REQUIRED)
@@ -102,6 +102,8 @@ add_library(thinobs
   host/pipeline/stereo_match.cpp
   host/pipeline/vision_check.cpp
   host/pipeline/detector.cpp
+  host/pipeline/sequence_feed.cpp
+  host/pipeline/streaming_detector.cpp
   host/pipeline/config.cpp
   host/pipeline/backends.cpp
   stages/stages.cpp
@@ -168,13 +170,18 @@ add_library(thinobs_tools STATIC
   tools/baseline/sgbm.cpp
   tools/eval/thin_structures.cpp
   tools/import_middlebury.cpp
+  tools/io/edge_list.cpp
   tools/io/pfm.cpp
+  tools/io/point_cloud.cpp
   tools/io/results.cpp
   tools/run.cpp
 )
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-target_link_libraries(thinobs_tools PUBLIC thinobs ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+# Edge lists (.npz). By pkg-config: Debian's libzip CMake file names zipcmp, which is another package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+target_link_libraries(thinobs_tools PUBLIC thinobs ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json Threads::Threads PkgConfig::LIBZIP)
 thinobs_warnings(thinobs_tools)
 
 add_executable(thinobs_cli tools/main.cpp tools/synth_cli.cpp tools/demo.cpp)

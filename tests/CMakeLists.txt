@@ -28,6 +28,8 @@ add_executable(thinobs_tests
   test_backend_equivalence.cpp
   test_allocations.cpp
   test_results.cpp
+  test_streaming.cpp
+  test_outputs.cpp
   test_environment.cpp
 )
 if(THINOBS_OPENCL_BUILT)

@@ -79,4 +79,15 @@ inline Eigen::Isometry3d truth(const Sequence& s, Timestamp a, Timestamp b) {
   return T_B_C.inverse() * T_w_b1.inverse() * T_w_b0 * T_B_C;
 }
 
+// A prior source holding a sequence's whole logs (all of them fit its history),
+// optionally without the odometry or the IMU.
+inline MotionPriorSource priors_of(const Sequence& s, bool odometry = true, bool imu = true) {
+  MotionPriorSource priors(s.geometry().T_B_C, s.imu_sensor() ? s.imu_sensor()->T_BS : Eigen::Isometry3d::Identity());
+  if (odometry)
+    for (const PoseSample& p : s.odometry()) priors.add_odometry(p);
+  if (imu)
+    for (const ImuSample& m : s.imu()) priors.add_imu(m);
+  return priors;
+}
+
 }  // namespace thinobs::test

@@ -179,7 +179,7 @@ TEST(Detector, LearnsTheGyroBiasAndTracksTheTrueRotation) {
   // gyro's, and nearer with the bias learnt than without.
   const Sequence seq = Sequence::open(pole_sequence());
   const RectifiedGeometry& g = seq.geometry();
-  const MotionPriorSource priors(g.T_B_C, seq.odometry(), seq.imu(), seq.imu_sensor()->T_BS);
+  const MotionPriorSource priors = test::priors_of(seq);
   const Eigen::Vector3d extra_bias = Eigen::Vector3d::Constant(0.02);
   const auto mean_error_late = [&](const DetectorConfig& config, double& gyro_error) {
     Detector det(config, g);

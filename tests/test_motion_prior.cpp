@@ -32,7 +32,7 @@ TEST(MotionPrior, InterpolatesPoses) {
 
 TEST(MotionPrior, OdometryGivesTheMetricCameraMotion) {
   const Sequence s = Sequence::open(test::generated("branch", 41, 320, 240, 3));
-  const MotionPriorSource src(s.geometry().T_B_C, s.odometry(), s.imu(), s.imu_sensor()->T_BS);
+  const MotionPriorSource src = test::priors_of(s);
   for (std::size_t i = 0; i + 1 < s.frame_count(); i += 5) {
     const MotionPrior p = src.between(s.timestamp(i), s.timestamp(i + 1));
     ASSERT_EQ(p.source, MotionPrior::Source::odometry);
@@ -49,7 +49,7 @@ TEST(MotionPrior, OdometryGivesTheMetricCameraMotion) {
 
 TEST(MotionPrior, OdometryAloneIsBlindToTheVibration) {
   const Sequence s = Sequence::open(test::generated("branch", 41, 320, 240, 3));
-  const MotionPriorSource src(s.geometry().T_B_C, s.odometry(), {}, s.imu_sensor()->T_BS);
+  const MotionPriorSource src = test::priors_of(s, true, false);
   double worst = 0;
   for (std::size_t i = 0; i + 1 < s.frame_count(); ++i) {
     const MotionPrior p = src.between(s.timestamp(i), s.timestamp(i + 1));
@@ -65,7 +65,7 @@ TEST(MotionPrior, OdometryAloneIsBlindToTheVibration) {
 
 TEST(MotionPrior, GyroGivesTheRotationWithoutOdometry) {
   const Sequence s = Sequence::open(test::generated("branch", 41, 320, 240, 3));
-  MotionPriorSource src(s.geometry().T_B_C, {}, s.imu(), s.imu_sensor()->T_BS);
+  MotionPriorSource src = test::priors_of(s, false, true);
   EXPECT_FALSE(src.has_odometry());
   for (std::size_t i = 0; i + 1 < s.frame_count(); i += 5) {
     const MotionPrior p = src.between(s.timestamp(i), s.timestamp(i + 1));
@@ -79,7 +79,7 @@ TEST(MotionPrior, GyroGivesTheRotationWithoutOdometry) {
 
 TEST(MotionPrior, ConstantVelocityScalesTheLastMotion) {
   // Without odometry or IMU the source measures nothing; the detector scales its last motion.
-  const MotionPriorSource src(Eigen::Isometry3d::Identity(), {}, {}, Eigen::Isometry3d::Identity());
+  const MotionPriorSource src(Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity());
   const MotionPrior p = src.between(0, 100'000'000);
   EXPECT_EQ(p.source, MotionPrior::Source::constant_velocity);
   Eigen::Isometry3d last = Eigen::Isometry3d::Identity();
@@ -147,7 +147,7 @@ TEST(MotionPrior, OdometryAndImuGiveTheUpDirectionOfEachFrame) {
   // A generated run (bumps, speed changes, the accelerometer's bias and
   // noise): the prior's up direction against the truth's, in the camera frame.
   const Sequence s = Sequence::open(test::generated("branch", 41, 320, 240, 3));
-  const MotionPriorSource src(s.geometry().T_B_C, s.odometry(), s.imu(), s.imu_sensor()->T_BS);
+  const MotionPriorSource src = test::priors_of(s);
   std::vector<PoseSample> gt;
   for (const auto& g : s.ground_truth()) gt.push_back({g.t, g.T_world_body});
   std::vector<double> errors;

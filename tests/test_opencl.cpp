@@ -248,8 +248,7 @@ TEST(OpenCl, TheDetectorUploadsNoMapItsBackendMade) {
   // temporal search looks back to (up to 8 frames in stereo, 10 in mono). Seen in
   // the profile: no command wrote an edge map.
   const Sequence seq = Sequence::open(generated("cable", 30));
-  const MotionPriorSource priors(seq.geometry().T_B_C, seq.odometry(), seq.imu(),
-                                 seq.imu_sensor() ? seq.imu_sensor()->T_BS : Eigen::Isometry3d::Identity());
+  const MotionPriorSource priors = test::priors_of(seq);
   for (const Mode mode : {Mode::stereo, Mode::mono}) {
     DetectorConfig config;
     config.backend = "opencl";

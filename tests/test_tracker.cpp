@@ -258,7 +258,7 @@ TEST(Tracker, TrueDepthsOnRenderedFramesGiveTheForwardMotion) {
   // edges near the border were counted; docs/RESULTS.md);
   // more than 3 % would be a bias.
   const Sequence seq = Sequence::open(test::generated("pole", 14, 640, 480));
-  const MotionPriorSource priors(seq.geometry().T_B_C, seq.odometry(), seq.imu(), seq.imu_sensor()->T_BS);
+  const MotionPriorSource priors = test::priors_of(seq);
   TrackerParams edges_decide;  // the edges alone, every one counted, weak priors
   edges_decide.effective_edges = 0;
   edges_decide.prior_rotation_sigma = edges_decide.prior_translation_sigma = 0.01;

@@ -36,7 +36,7 @@ int run_demo(const fs::path& out) {
 
   std::cout << "Running the thin-obstacle detector (stereo, simd backend) ...\n";
   RunOptions ro;
-  ro.overlay = true;
+  ro.outputs.overlay = true;
   run_detector(seq, det_dir, ro, progress_line("  thinobs"));
 
   std::cout << "Scoring (EVAL.md) ...\n";

@@ -100,7 +100,8 @@ int main(int argc, char** argv) {
   // run
   auto* run_cmd = app.add_subcommand("run", "run the thin-obstacle detector on a sequence");
   std::string run_seq, run_out, run_mode, run_backend, run_device, run_config;
-  bool run_overlay = false;
+  bool run_overlay = false, run_cloud = false;
+  std::string run_outputs = "obstacle,edges,dense", run_dense = "gt";
   run_cmd->add_option("SEQ", run_seq, "sequence folder")->required();
   run_cmd->add_option("-o,--out", run_out, "results folder")->required();
   run_cmd->add_option("--mode", run_mode, "stereo or mono")->check(CLI::IsMember({"stereo", "mono"}));
@@ -109,7 +110,15 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--device", run_device,
                       "OpenCL device for --backend opencl: P:D or a part of its name (see `thinobs devices`); default: $" +
                           std::string(kDeviceVariable) + ", else the first GPU, else the first device");
-  run_cmd->add_flag("--overlay", run_overlay, "write overlay pictures");
+  run_cmd->add_option("--outputs", run_outputs,
+                      "per-frame files, comma-separated: obstacle, edges, dense, overlay, cloud (frames.csv and "
+                      "summary.json always)")
+      ->capture_default_str();
+  run_cmd->add_option("--dense", run_dense, "frames with dense disparity and sigma maps: all, gt (those with ground truth) or none")
+      ->check(CLI::IsMember({"all", "gt", "none"}))
+      ->capture_default_str();
+  run_cmd->add_flag("--overlay", run_overlay, "write overlay pictures (adds overlay to --outputs)");
+  run_cmd->add_flag("--cloud", run_cloud, "write PLY point clouds of the edges with depth (adds cloud to --outputs)");
   run_cmd->add_option("--config", run_config, "YAML configuration (see `thinobs config`); the options above override it");
 
   auto* devices_cmd = app.add_subcommand("devices", "list the OpenCL devices that --device can name");
@@ -162,7 +171,13 @@ int main(int argc, char** argv) {
           throw CLI::ValidationError("--device", "names an OpenCL device: it needs --backend opencl (or backend: opencl in --config)");
         o.config.opencl_device = run_device;
       }
-      o.overlay = run_overlay;
+      try {
+        o.outputs = OutputChoice::parse(run_outputs, parse_dense(run_dense));
+      } catch (const std::invalid_argument& e) {
+        throw CLI::ValidationError("--outputs", e.what());
+      }
+      o.outputs.overlay |= run_overlay;
+      o.outputs.cloud |= run_cloud;
       const Sequence seq = Sequence::open(run_seq, stderr_reporter());
       const int n = cli::run_detector(seq, run_out, o, cli::progress_line("run"));
       std::cerr << "wrote " << n << " frames to " << run_out << "\n";

@@ -7,10 +7,12 @@
 #include <cstdlib>
 #include <functional>
 #include <map>
+#include <opencv2/imgproc.hpp>
 
 #include "host/build_config.hpp"
 #include "host/estimation/motion_prior.hpp"
 #include "host/pipeline/config.hpp"
+#include "host/pipeline/sequence_feed.hpp"
 #include "tools/io/results.hpp"
 
 namespace thinobs::cli {
@@ -22,6 +24,10 @@ nlohmann::json per_frame(const StereoOutcomes& sum, double frames) {
   return {{"no_candidate", sum.no_candidate / frames}, {"over_listed", sum.over_listed / frames},
           {"unlike", sum.unlike / frames},             {"ambiguous", sum.ambiguous / frames},
           {"measured", sum.measured / frames}};
+}
+
+nlohmann::json counts_json(const StreamCounts& c) {
+  return {{"kept", c.kept}, {"reordered", c.reordered}, {"dropped", c.dropped}, {"gaps", c.gaps}};
 }
 
 // A stage's time over the frames: median, 95th percentile and maximum [ms].
@@ -52,6 +58,63 @@ nlohmann::json configuration_json(const DetectorConfig& config) {
   return convert(YAML::Load(config_yaml(config)));
 }
 
+// Each edge with a usable depth (disparity sigma at most max_sigma_px) at its pixel, NaN elsewhere.
+void dense_maps(const FrameResult& r, const RectifiedGeometry& g, float max_sigma_px, cv::Mat& disparity, cv::Mat& sigma) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  cv::Mat1f d(g.height, g.width, nan), s(g.height, g.width, nan);
+  const double bf = g.disparity_scale();
+  for (const DetectedEdge& e : r.edges) {
+    // An edge whose depth is still a guess is not a reconstruction: it stays out of the disparity.
+    if (!(e.rho > 0) || e.sigma * bf > max_sigma_px) continue;
+    d(e.y, e.x) = static_cast<float>(e.rho * bf);
+    s(e.y, e.x) = static_cast<float>(e.sigma * bf);
+  }
+  disparity = d, sigma = s;
+}
+
+cv::Mat obstacle_mask(const FrameResult& r, const RectifiedGeometry& g) {
+  cv::Mat1b obstacle(g.height, g.width, uchar(0));
+  for (const DetectedEdge& e : r.edges)
+    if (e.obstacle) obstacle(e.y, e.x) = 255;
+  return obstacle;
+}
+
+// The edges of dense_maps as points of the left camera frame, at their
+// subpixel positions; coloured by depth up to far_m (near red, far blue, as
+// the overlay), obstacles magenta.
+std::vector<CloudPoint> camera_cloud(const FrameResult& r, const RectifiedGeometry& g, float max_sigma_px, double far_m) {
+  const double bf = g.disparity_scale();
+  std::vector<CloudPoint> points;
+  std::vector<uchar> nearness;
+  for (const DetectedEdge& e : r.edges) {
+    if (!(e.rho > 0) || e.sigma * bf > max_sigma_px) continue;
+    const double z = 1 / e.rho;
+    const Eigen::Vector3d p = g.back_project(e.sx, e.sy, z);
+    CloudPoint c;
+    c.x = static_cast<float>(p.x()), c.y = static_cast<float>(p.y()), c.z = static_cast<float>(p.z());
+    c.sigma = static_cast<float>(e.sigma * z * z);  // d(1/rho) = sigma / rho^2
+    c.obstacle = e.obstacle;
+    points.push_back(c);
+    nearness.push_back(cv::saturate_cast<uchar>(255.0 * (1 - std::min(z, far_m) / far_m)));
+  }
+  if (points.empty()) return points;
+  cv::Mat colours;
+  cv::applyColorMap(cv::Mat(nearness).reshape(1, 1), colours, cv::COLORMAP_JET);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const cv::Vec3b bgr = points[i].obstacle ? cv::Vec3b(255, 0, 255) : colours.at<cv::Vec3b>(0, static_cast<int>(i));
+    points[i].blue = bgr[0], points[i].green = bgr[1], points[i].red = bgr[2];
+  }
+  return points;
+}
+
+std::vector<CloudPoint> transformed(std::vector<CloudPoint> points, const Eigen::Isometry3d& T) {
+  for (CloudPoint& c : points) {
+    const Eigen::Vector3d p = T * Eigen::Vector3d(c.x, c.y, c.z);
+    c.x = static_cast<float>(p.x()), c.y = static_cast<float>(p.y()), c.z = static_cast<float>(p.z());
+  }
+  return points;
+}
+
 }  // namespace
 
 int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const std::function<void(int, int)>& progress) {
@@ -70,11 +133,18 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     throw InputError::at(seq.dir() / "mav0" / "cam1", 0, "stereo mode needs the right camera (none in this sequence): use --mode mono");
   if (opt.config.mode == Mode::stereo)
     if (const auto problem = rig_problem(opt.config, g)) throw InputError::at(seq.dir() / "mav0" / "cam1" / "sensor.yaml", 0, *problem);
-  Detector detector(opt.config, g, seq.sonar_ring(), opt.report);
-  const MotionPriorSource priors(g.T_B_C, seq.odometry(), seq.imu(),
-                                 seq.imu_sensor() ? seq.imu_sensor()->T_BS : Eigen::Isometry3d::Identity());
-  ResultsWriter writer(out);
-  const float nan = std::numeric_limits<float>::quiet_NaN();
+  StreamingDetector detector = streaming_detector_for(seq, opt.config, opt.report);
+  SequenceFeed feed(seq);
+  ResultsWriter writer(out, opt.outputs);
+  // The world frame of cloud_world/: the ground truth's where there is one (a
+  // map to inspect), else the odometry's (what the robot knows).
+  struct {
+    std::vector<PoseSample> poses;
+    std::string source;
+  } world;
+  for (const auto& s : seq.ground_truth()) world.poses.push_back({s.t, s.T_world_body});
+  world.source = world.poses.empty() ? (seq.odometry().empty() ? "none" : "odometry") : "ground truth";
+  if (world.poses.empty()) world.poses = seq.odometry();
   StageTimes sum;
   StereoOutcomes stereo_new, stereo_propagated;  // summed over the frames
   int written = 0, skipped = 0, lost = 0, unreliable = 0;
@@ -91,7 +161,6 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
       opt.report.warning("frame " + std::to_string(i) + " (" + std::to_string(t) + "): vision back");
     was = f.blind;
   };
-  std::size_t next_sonar = 0;
   std::optional<Timestamp> previous;
   // Motion against the ground truth, when the sequence has one: per-step
   // translation error, and the drift of the chained poses at the end. Beside
@@ -115,13 +184,8 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
       ++skipped;
       continue;
     }
-    StereoInput in;
-    in.t = frame->t;
-    in.left = frame->left;
-    if (opt.config.mode == Mode::stereo) in.right = frame->right;
-    if (previous) in.prior = priors.between(*previous, frame->t);
-    while (next_sonar < seq.sonar().size() && seq.sonar()[next_sonar].t <= frame->t) in.sonar.push_back(seq.sonar()[next_sonar++]);
-    detector.process(in, r);
+    feed.feed_until(frame->t, detector);
+    detector.process(frame->t, frame->left, opt.config.mode == Mode::stereo ? frame->right : cv::Mat1b(), r);
     report_blindness(i, frame->t, r);
     if (previous && r.used()) {
       const auto b0 = interpolate_pose(truth, *previous), b1 = interpolate_pose(truth, frame->t);
@@ -132,25 +196,15 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
         chained = r.T_new_previous * chained;
         chained_truth = gt * chained_truth;
         const double dt = (frame->t - *previous) * 1e-9;
-        last_prior_step = completed_prior(in.prior, last_prior_step, last_prior_dt, dt).T_new_current;
+        last_prior_step = completed_prior(detector.last_prior(), last_prior_step, last_prior_dt, dt).T_new_current;
         last_prior_dt = dt;
         chained_prior = last_prior_step * chained_prior;
-        if (!in.prior || !in.prior->metric()) ++prior_steps_filled;
+        if (!detector.last_prior() || !detector.last_prior()->metric()) ++prior_steps_filled;
         ++steps;
       }
     }
     if (r.used()) previous = frame->t;  // a frozen frame's motion goes into the next frame's prior
 
-    cv::Mat1f disparity(g.height, g.width, nan), sigma(g.height, g.width, nan);
-    cv::Mat1b obstacle(g.height, g.width, uchar(0));
-    const double bf = g.disparity_scale();
-    for (const DetectedEdge& e : r.edges) {
-      if (e.obstacle) obstacle(e.y, e.x) = 255;
-      // An edge whose depth is still a guess is not a reconstruction: it stays out of the disparity.
-      if (!(e.rho > 0) || e.sigma * bf > opt.config.output_sigma_px) continue;
-      disparity(e.y, e.x) = static_cast<float>(e.rho * bf);
-      sigma(e.y, e.x) = static_cast<float>(e.sigma * bf);
-    }
     ResultFrame row;
     row.t = r.t;
     row.vision_alarm = r.vision_alarm;
@@ -161,9 +215,25 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     row.nearest_obstacle_m = r.nearest_obstacle_m;
     row.ms = r.ms.total;
     row.vision_ok = r.blind == Blindness::none;
-    writer.write(row, disparity, sigma, obstacle,
-                 opt.overlay ? draw_overlay(frame->left, disparity, obstacle, row, g.disparity_scale() / opt.config.volume.z_min)
-                             : cv::Mat());
+    const OutputChoice& choice = opt.outputs;
+    const bool dense = choice.dense == OutputChoice::Dense::all ||
+                       (choice.dense == OutputChoice::Dense::ground_truth && fs::exists(seq.gt_disparity_file(r.t)));
+    FrameProducts products;
+    const float max_sigma = static_cast<float>(opt.config.output_sigma_px);
+    if (dense || choice.overlay) dense_maps(r, g, max_sigma, products.disparity, products.sigma);
+    if (choice.obstacle || choice.overlay) products.obstacle = obstacle_mask(r, g);
+    if (choice.overlay)
+      products.overlay = draw_overlay(frame->left, products.disparity, products.obstacle, row, g.disparity_scale() / opt.config.volume.z_min);
+    if (!dense) products.disparity.release(), products.sigma.release();
+    if (!choice.obstacle) products.obstacle.release();
+    if (choice.edges) products.edges = &r.edges, products.disparity_per_inverse_depth = g.disparity_scale();
+    if (choice.cloud) {
+      products.cloud_camera = camera_cloud(r, g, max_sigma, opt.config.volume.z_max);
+      const std::optional<Eigen::Isometry3d> T_world_body = interpolate_pose(world.poses, r.t);
+      products.has_world_cloud = T_world_body.has_value();
+      if (T_world_body) products.cloud_world = transformed(products.cloud_camera, *T_world_body * g.T_B_C);
+    }
+    writer.write(row, products);
     frame_ms.push_back(r.ms);
     sum.edges += r.ms.edges, sum.distance += r.ms.distance, sum.tracking += r.ms.tracking, sum.stereo += r.ms.stereo;
     sum.temporal += r.ms.temporal;
@@ -191,8 +261,8 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
       {"commit", THINOBS_GIT_COMMIT},
       {"configuration", configuration_json(opt.config)},
       {"mode", opt.config.mode == Mode::stereo ? "stereo" : "mono"},
-      {"backend", detector.backend().name()},
-      {"device", detector.backend().device()},
+      {"backend", detector.detector().backend().name()},
+      {"device", detector.detector().backend().device()},
       {"sequence", seq.dir().string()},
       {"frames_written", written},
       {"frames_skipped", skipped + seq.dropped_rows()},
@@ -231,7 +301,9 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
                               {"prior_end_drift_share", prior_end_drift / travelled},
                               {"prior_steps_without_odometry", prior_steps_filled}}
              : nlohmann::json(nullptr)},
+      {"samples", {{"imu", counts_json(detector.priors().imu_counts())}, {"odometry", counts_json(detector.priors().odometry_counts())}}},
       {"volume", volume_json(opt.config.volume, volume_source)},
+      {"cloud_world_frame", opt.outputs.cloud ? nlohmann::json(world.source) : nlohmann::json(nullptr)},
   });
   return written;
 }

@@ -43,6 +43,8 @@ CLI::App* add_synth_command(CLI::App& app, SynthArgs& a) {
   c->add_option("-o,--out", a.out, "output folder");
   c->add_option("--size", a.size, "image size WxH (320x240, 640x480, 1280x720, ...)");
   c->add_option("--frames", a.frames, "number of frames at 20 Hz (default: the scene's)");
+  c->add_option("--gt-every", a.gt_every, "per-pixel ground truth (gt/disparity, gt/obstacle) at every Nth frame only")
+      ->check(CLI::PositiveNumber);
   c->add_flag("--list", a.list, "print the scene kinds, one a line");
   c->add_option("--set", a.set, "render a whole set into -o: 'standard' or 'validation'");
   c->add_option("--photos", a.photo_dirs,
@@ -101,6 +103,7 @@ int synth_command(const SynthArgs& a) {
   o.seed = a.seed;
   std::tie(o.width, o.height) = parse_size(a.size);
   o.frames = a.frames;
+  o.gt_every = a.gt_every;
   synth::SceneVariant& v = o.variant;
   if (a.speed > 0) v.speed = a.speed;
   if (a.thickness > 0) v.thickness_mm = a.thickness;

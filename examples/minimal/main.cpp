@@ -4,9 +4,8 @@
 // one, as `thinobs run` does.
 #include <iostream>
 
-#include "host/estimation/motion_prior.hpp"
 #include "host/io/sequence.hpp"
-#include "host/pipeline/detector.hpp"
+#include "host/pipeline/sequence_feed.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {
@@ -18,25 +17,16 @@ int main(int argc, char** argv) {
     const thinobs::Sequence seq = thinobs::Sequence::open(argv[1], to_stderr);
     thinobs::DetectorConfig config;
     if (seq.volume()) config.volume = *seq.volume();
-    const thinobs::RectifiedGeometry& g = seq.geometry();
-    thinobs::Detector detector(config, g, seq.sonar_ring(), to_stderr);
-    const thinobs::MotionPriorSource priors(g.T_B_C, seq.odometry(), seq.imu(),
-                                            seq.imu_sensor() ? seq.imu_sensor()->T_BS : Eigen::Isometry3d::Identity());
+    // The streaming API a robot feeds from its drivers; here the sequence's
+    // logs are played into it (SequenceFeed), as `thinobs run` does.
+    thinobs::StreamingDetector detector = thinobs::streaming_detector_for(seq, config, to_stderr);
+    thinobs::SequenceFeed feed(seq);
     thinobs::FrameResult result;
-    std::optional<thinobs::Timestamp> previous;  // the last frame the detector used
-    std::size_t next_sonar = 0;
     for (std::size_t i = 0; i < seq.frame_count(); ++i) {
       const auto frame = seq.load(i);
       if (!frame) continue;  // reported, skipped
-      thinobs::StereoInput in;
-      in.t = frame->t;
-      in.left = frame->left;
-      in.right = frame->right;
-      if (previous) in.prior = priors.between(*previous, frame->t);
-      while (next_sonar < seq.sonar().size() && seq.sonar()[next_sonar].t <= frame->t)
-        in.sonar.push_back(seq.sonar()[next_sonar++]);
-      detector.process(in, result);
-      if (result.used()) previous = frame->t;
+      feed.feed_until(frame->t, detector);
+      detector.process(frame->t, frame->left, frame->right, result);
       std::cout << result.t << "," << result.alarm << "\n";
     }
   } catch (const std::exception& e) {

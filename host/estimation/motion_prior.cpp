@@ -1,6 +1,9 @@
 #include "host/estimation/motion_prior.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace thinobs {
 
@@ -81,16 +84,103 @@ MotionPrior completed_prior(const std::optional<MotionPrior>& prior, const Eigen
   return p;
 }
 
-MotionPriorSource::MotionPriorSource(const Eigen::Isometry3d& T_B_C, std::vector<PoseSample> odometry,
-                                     std::vector<ImuSample> imu, const Eigen::Isometry3d& imu_T_BS)
-    : T_B_C_(T_B_C), T_C_B_(T_B_C.inverse()), odometry_(std::move(odometry)), imu_(std::move(imu)),
-      R_body_imu_(imu_T_BS.linear()) {}
+MotionPriorSource::MotionPriorSource(const Eigen::Isometry3d& T_B_C, const Eigen::Isometry3d& imu_T_BS,
+                                     const StreamParams& params, Reporter report)
+    : T_B_C_(T_B_C), T_C_B_(T_B_C.inverse()), R_body_imu_(imu_T_BS.linear()), params_(params), report_(std::move(report)) {}
+
+namespace {
+constexpr int kReportedPerStream = 20;  // then only counted: a driver gone wrong must not flood the log
+Timestamp nanoseconds(double s) { return static_cast<Timestamp>(std::llround(s * 1e9)); }
+std::string seconds(Timestamp ns) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f s", ns * 1e-9);
+  return text;
+}
+}  // namespace
+
+void MotionPriorSource::say(StreamCounts& counts, const std::string& message) const {
+  const int said = counts.reordered + counts.dropped + counts.gaps;
+  if (said <= kReportedPerStream) report_.warning(message);
+  if (said == kReportedPerStream) report_.warning("further late, dropped or missing samples are counted, not reported");
+}
+
+template <class Sample>
+bool MotionPriorSource::add(std::vector<Sample>& samples, const Sample& sample, StreamCounts& counts, const char* stream,
+                            double max_gap_s) {
+  const auto at = std::lower_bound(samples.begin(), samples.end(), sample.t, [](const Sample& s, Timestamp v) { return s.t < v; });
+  const std::string when = std::string(stream) + " sample at " + std::to_string(sample.t);
+  if (at != samples.end()) {
+    const Timestamp late = samples.back().t - sample.t;
+    if (at->t == sample.t) {
+      ++counts.dropped;
+      say(counts, when + ": dropped, a sample of that time is already held");
+      return false;
+    }
+    if (late > nanoseconds(params_.late_window_s)) {
+      ++counts.dropped;
+      say(counts, when + ": dropped, " + seconds(late) + " late (the window is " + seconds(nanoseconds(params_.late_window_s)) + ")");
+      return false;
+    }
+    ++counts.reordered;
+    say(counts, when + ": " + seconds(late) + " late, put in its place");
+  } else if (!samples.empty() && sample.t - samples.back().t > nanoseconds(max_gap_s)) {
+    ++counts.gaps;
+    say(counts, std::string(stream) + ": no sample for " + seconds(sample.t - samples.back().t) + " (" +
+                    std::to_string(samples.back().t) + " to " + std::to_string(sample.t) + "): no prior spans the gap");
+  }
+  samples.insert(at, sample);
+  ++counts.kept;
+  // Forgotten in batches: the vector moves once per half history, not per sample.
+  const Timestamp oldest = samples.back().t - nanoseconds(params_.history_s);
+  if (samples.front().t < oldest - nanoseconds(params_.history_s / 2))
+    samples.erase(samples.begin(), std::lower_bound(samples.begin(), samples.end(), oldest,
+                                                    [](const Sample& s, Timestamp v) { return s.t < v; }));
+  return true;
+}
+
+bool MotionPriorSource::add_imu(const ImuSample& sample) {
+  return add(imu_, sample, imu_counts_, "imu0", params_.imu_max_gap_s);
+}
+bool MotionPriorSource::add_odometry(const PoseSample& sample) {
+  return add(odometry_, sample, odometry_counts_, "odom0", params_.odometry_max_gap_s);
+}
+
+template <class Sample>
+Timestamp widest_step(const std::vector<Sample>& samples, Timestamp t0, Timestamp t1) {
+  if (samples.size() < 2) return 0;
+  const auto before = [](const Sample& s, Timestamp v) { return s.t < v; };
+  auto first = std::lower_bound(samples.begin(), samples.end(), t0, before);
+  if (first != samples.begin()) --first;
+  auto last = std::lower_bound(samples.begin(), samples.end(), t1, before);
+  if (last == samples.end()) --last;
+  Timestamp widest = 0;
+  for (auto it = first; it < last; ++it) widest = std::max(widest, (it + 1)->t - it->t);
+  return widest;
+}
+template Timestamp widest_step(const std::vector<ImuSample>&, Timestamp, Timestamp);
+template Timestamp widest_step(const std::vector<PoseSample>&, Timestamp, Timestamp);
+
+bool MotionPriorSource::covers(Timestamp t) const {
+  return (imu_.empty() || imu_.back().t >= t) && (odometry_.empty() || odometry_.back().t >= t);
+}
 
 MotionPrior MotionPriorSource::between(Timestamp current, Timestamp next) const {
   MotionPrior p;
-  const auto o0 = interpolate_pose(odometry_, current), o1 = interpolate_pose(odometry_, next);
-  const auto R_gyro = integrate_gyro(imu_, R_body_imu_, current, next);
-  if (const auto up = gravity_up(imu_, R_body_imu_, odometry_, current, next - current))
+  // A stream with a gap in [from, to] gives nothing over it. The motion
+  // spans [current, next]; the up direction looks a step either side of current.
+  const Timestamp dt = next - current;
+  static const std::vector<PoseSample> no_poses;
+  static const std::vector<ImuSample> no_imu;
+  const auto odometry_over = [&](Timestamp from, Timestamp to) -> const std::vector<PoseSample>& {
+    return widest_step(odometry_, from, to) <= nanoseconds(params_.odometry_max_gap_s) ? odometry_ : no_poses;
+  };
+  const auto imu_over = [&](Timestamp from, Timestamp to) -> const std::vector<ImuSample>& {
+    return widest_step(imu_, from, to) <= nanoseconds(params_.imu_max_gap_s) ? imu_ : no_imu;
+  };
+  const std::vector<PoseSample>& odometry = odometry_over(current, next);
+  const auto o0 = interpolate_pose(odometry, current), o1 = interpolate_pose(odometry, next);
+  const auto R_gyro = integrate_gyro(imu_over(current, next), R_body_imu_, current, next);
+  if (const auto up = gravity_up(imu_over(current - dt, next), R_body_imu_, odometry_over(current - dt, next), current, dt))
     p.up_current = T_C_B_.linear() * *up;
   if (o0 && o1) {
     Eigen::Isometry3d T_b0_b1 = o0->inverse() * *o1;

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "host/report.hpp"
 #include "host/types.hpp"
 
 namespace thinobs {
@@ -73,20 +74,67 @@ std::optional<Eigen::Vector3d> gravity_up(const std::vector<ImuSample>& imu, con
 MotionPrior completed_prior(const std::optional<MotionPrior>& prior, const Eigen::Isometry3d& last_motion,
                             double last_dt, double dt);
 
+// How samples that arrive one by one are kept (DetectorConfig::stream).
+struct StreamParams {
+  // s: a sample up to this much older than the newest of its stream is put
+  // in its place (drivers on two threads, a USB burst); an older one is
+  // reported and dropped.
+  double late_window_s = 0.2;
+  double history_s = 30;  // s: samples older than this behind the newest are forgotten
+  // s: a wider gap between two samples is reported, and no prior spans it
+  // (a gyro integrated over a lost stretch, odometry interpolated over one).
+  double imu_max_gap_s = 0.05;
+  double odometry_max_gap_s = 0.5;
+};
+
+// What a stream did with the samples it was given.
+struct StreamCounts {
+  int kept = 0;
+  int reordered = 0;  // late within the window, put in their place
+  int dropped = 0;    // later than the window, or a time already held
+  int gaps = 0;       // gaps wider than the stream's maximum
+};
+
+// The motion prior from IMU and odometry samples pushed as they arrive,
+// each stream kept in time order over the last history_s (bounded memory).
 class MotionPriorSource {
  public:
   // T_B_C: body <- rectified left camera; imu_T_BS: body <- IMU sensor.
-  MotionPriorSource(const Eigen::Isometry3d& T_B_C, std::vector<PoseSample> odometry, std::vector<ImuSample> imu,
-                    const Eigen::Isometry3d& imu_T_BS);
+  // report: late, dropped and missing samples, naming the stream and the time.
+  MotionPriorSource(const Eigen::Isometry3d& T_B_C, const Eigen::Isometry3d& imu_T_BS, const StreamParams& params = {},
+                    Reporter report = {});
 
+  // Whether the sample was kept.
+  bool add_imu(const ImuSample& sample);
+  bool add_odometry(const PoseSample& sample);
+
+  // From what has been received: a sample at or after `next` on each stream
+  // that has any makes it complete (covers); one that is not there yet gives
+  // less (the gyro only, or nothing), as a gap does.
   MotionPrior between(Timestamp current, Timestamp next) const;
+  bool covers(Timestamp t) const;
   bool has_odometry() const { return !odometry_.empty(); }
+  const StreamCounts& imu_counts() const { return imu_counts_; }
+  const StreamCounts& odometry_counts() const { return odometry_counts_; }
+  std::size_t samples_held() const { return imu_.size() + odometry_.size(); }
 
  private:
+  template <class Sample>
+  bool add(std::vector<Sample>& samples, const Sample& sample, StreamCounts& counts, const char* stream, double max_gap_s);
+  void say(StreamCounts& counts, const std::string& message) const;
+
   Eigen::Isometry3d T_B_C_, T_C_B_;
+  Eigen::Matrix3d R_body_imu_;
+  StreamParams params_;
+  Reporter report_;
   std::vector<PoseSample> odometry_;
   std::vector<ImuSample> imu_;
-  Eigen::Matrix3d R_body_imu_;
+  StreamCounts imu_counts_, odometry_counts_;
 };
+
+// The widest step between consecutive samples that bound [t0, t1] (the one
+// before t0 through the one after t1) [ns]; 0 where fewer than two.
+template <class Sample>
+Timestamp widest_step(const std::vector<Sample>& samples, Timestamp t0, Timestamp t1);
 
 }  // namespace thinobs

@@ -135,6 +135,7 @@ struct DetectorConfig {
                                          // edge normal and the search line, up to 1/min_aperture_cos^2
   double stereo_min_aperture_cos = 0.3;  // the same for the stereo search
   VisionCheckParams vision;              // when a frame is flagged blind (FrameResult::blind)
+  StreamParams stream;                   // samples pushed as they arrive (StreamingDetector)
   Volume volume = ground_robot_volume();
 };
 

@@ -59,7 +59,9 @@ int run_sgbm(const Sequence& seq, const std::filesystem::path& out, const SgbmOp
   if (seq.sonar_ring()) sonar.emplace(*seq.sonar_ring(), volume, g.T_B_C.inverse());
 
   const auto sgbm = make_sgbm(g.width, opt.three_way);
-  ResultsWriter writer(out);
+  OutputChoice choice = OutputChoice::all_dense();
+  choice.overlay = opt.overlay;
+  ResultsWriter writer(out, choice);
   const cv::Mat1f no_sigma(g.height, g.width, std::numeric_limits<float>::quiet_NaN());
   const int min_pixels = std::max(1, static_cast<int>(std::lround(opt.min_obstacle_share * g.width * g.height)));
   int written = 0, skipped = 0;

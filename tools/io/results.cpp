@@ -5,18 +5,26 @@
 #include <opencv2/imgproc.hpp>
 
 #include "host/report.hpp"
+#include "tools/io/edge_list.hpp"
 #include "tools/io/pfm.hpp"
 
 namespace thinobs {
 namespace fs = std::filesystem;
 
 namespace {
-fs::path make_dirs(const fs::path& out) {
-  for (const char* sub : {"disparity", "sigma", "obstacle"}) {
-    std::error_code e;
-    fs::create_directories(out / sub, e);
-    if (e) throw InputError::at(out / sub, 0, "cannot create the results folder: " + e.message());
-  }
+// Every folder the choice writes into, made before any work.
+fs::path make_dirs(const fs::path& out, const OutputChoice& c) {
+  std::vector<const char*> subs;
+  if (c.dense != OutputChoice::Dense::none) subs.insert(subs.end(), {"disparity", "sigma"});
+  if (c.obstacle) subs.push_back("obstacle");
+  if (c.edges) subs.push_back("edges");
+  if (c.overlay) subs.push_back("overlay");
+  if (c.cloud) subs.push_back("cloud");
+  std::error_code e;
+  fs::create_directories(out, e);
+  for (const char* sub : subs)
+    if (!e) fs::create_directories(out / sub, e);
+  if (e) throw InputError::at(out, 0, "cannot create the results folder: " + e.message());
   return out;
 }
 
@@ -32,20 +40,61 @@ void write_png(const fs::path& file, const cv::Mat& image) {
 }
 }  // namespace
 
-ResultsWriter::ResultsWriter(const fs::path& out)
-    : out_(make_dirs(out)),
+OutputChoice::Dense parse_dense(const std::string& name) {
+  if (name == "all") return OutputChoice::Dense::all;
+  if (name == "gt") return OutputChoice::Dense::ground_truth;
+  if (name == "none") return OutputChoice::Dense::none;
+  throw std::invalid_argument("dense maps: '" + name + "' (expected all, gt or none)");
+}
+
+OutputChoice OutputChoice::parse(const std::string& list, Dense dense) {
+  OutputChoice c;
+  c.obstacle = c.edges = false;
+  c.dense = Dense::none;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    const std::string name = list.substr(start, comma - start);
+    if (name == "obstacle") c.obstacle = true;
+    else if (name == "edges") c.edges = true;
+    else if (name == "dense") c.dense = dense;
+    else if (name == "overlay") c.overlay = true;
+    else if (name == "cloud") c.cloud = true;
+    else if (!name.empty())
+      throw std::invalid_argument("outputs: '" + name + "' (expected obstacle, edges, dense, overlay or cloud)");
+    start = comma + 1;
+  }
+  return c;
+}
+
+ResultsWriter::ResultsWriter(const fs::path& out, const OutputChoice& choice)
+    : out_(make_dirs(out, choice)),
+      choice_(choice),
       frames_(out / "frames.csv",
               "#timestamp [ns],vision_alarm,sonar_alarm,alarm,n_edges,n_obstacle_edges,nearest_obstacle_m,ms,vision_ok") {}
 
 void ResultsWriter::write(const ResultFrame& f, const cv::Mat& disparity, const cv::Mat& sigma, const cv::Mat& obstacle,
                           const cv::Mat& overlay) {
+  FrameProducts p;
+  p.disparity = disparity, p.sigma = sigma, p.obstacle = obstacle, p.overlay = overlay;
+  write(f, p);
+}
+
+void ResultsWriter::write(const ResultFrame& f, const FrameProducts& p) {
+  // The folders are the choice's (made when the writer was): a product the choice does not name fails, named.
   const ResultFiles files{out_};
-  pfm::write(files.disparity(f.t), disparity);
-  pfm::write(files.sigma(f.t), sigma);
-  write_png(files.obstacle(f.t), obstacle);
-  if (!overlay.empty()) {
-    fs::create_directories(out_ / "overlay");
-    write_png(files.overlay(f.t), overlay);
+  if (!p.disparity.empty()) pfm::write(files.disparity(f.t), p.disparity);
+  if (!p.sigma.empty()) pfm::write(files.sigma(f.t), p.sigma);
+  if (!p.obstacle.empty()) write_png(files.obstacle(f.t), p.obstacle);
+  if (!p.overlay.empty()) write_png(files.overlay(f.t), p.overlay);
+  if (p.edges) write_edge_list(files.edges(f.t), f.t, *p.edges, p.disparity_per_inverse_depth);
+  if (choice_.cloud) {
+    write_ply(files.cloud(f.t), p.cloud_camera);
+    if (p.has_world_cloud) {
+      std::error_code e;  // only sequences with poses have it
+      fs::create_directories(out_ / "cloud_world", e);
+      write_ply(files.cloud_world(f.t), p.cloud_world);
+    }
   }
   // The row goes last: a frame listed in frames.csv has all its files.
   frames_ << (std::to_string(f.t) + "," + std::to_string(int(f.vision_alarm)) + "," + std::to_string(int(f.sonar_alarm)) +

@@ -1,29 +1,62 @@
 #pragma once
-// The results folder of a run (DATA.md "Results of a run"). Every frame is
-// written as it comes and frames.csv is flushed per row, so the files already
-// written stay valid when a run stops early.
+// The results folder of a run (docs/DATA.md "Results of a run"). Every frame
+// is written as it comes and frames.csv is flushed per row, so the files
+// already written stay valid when a run stops early.
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <string>
+#include <vector>
 
 #include "host/io/csv.hpp"
+#include "host/pipeline/detector.hpp"
 #include "host/types.hpp"
+#include "tools/io/point_cloud.hpp"
 
 namespace thinobs {
 
+// Which per-frame files a run writes (frames.csv and summary.json always).
+struct OutputChoice {
+  enum class Dense { all, ground_truth, none };  // the frames that get dense disparity and sigma maps
+  bool obstacle = true, edges = true, overlay = false, cloud = false;
+  Dense dense = Dense::ground_truth;
+  // "obstacle,edges,dense,overlay,cloud": the per-frame files named; throws
+  // std::invalid_argument naming an unknown one. Dense frames keep `dense`.
+  static OutputChoice parse(const std::string& list, Dense dense);
+  static OutputChoice all_dense() {  // a dense method's (SGBM's): maps at every frame
+    OutputChoice c;
+    c.edges = false, c.dense = Dense::all;
+    return c;
+  }
+};
+OutputChoice::Dense parse_dense(const std::string& name);  // all, gt, none
+
+// A frame's files; an empty one is not written.
+struct FrameProducts {
+  cv::Mat disparity, sigma;  // CV_32F, NaN where none
+  cv::Mat obstacle;          // CV_8U 0/255
+  cv::Mat overlay;           // BGR picture for people
+  const std::vector<DetectedEdge>* edges = nullptr;
+  double disparity_per_inverse_depth = 0;  // B*f, for the edge list
+  std::vector<CloudPoint> cloud_camera, cloud_world;
+  bool has_world_cloud = false;  // cloud_world is written (empty or not) where a pose was known
+};
+
 class ResultsWriter {
  public:
-  explicit ResultsWriter(const std::filesystem::path& out);
+  explicit ResultsWriter(const std::filesystem::path& out, const OutputChoice& choice = OutputChoice::all_dense());
 
-  // disparity, sigma: CV_32F, NaN where none; obstacle: CV_8U 0/255;
-  // overlay: BGR picture for people, or empty to write none.
+  void write(const ResultFrame& frame, const FrameProducts& products);
+  // A dense method's frame: disparity, sigma, obstacle mask and an optional overlay.
   void write(const ResultFrame& frame, const cv::Mat& disparity, const cv::Mat& sigma, const cv::Mat& obstacle,
              const cv::Mat& overlay);
   void write_summary(const nlohmann::json& summary) const;
   const std::filesystem::path& dir() const { return out_; }
+  const OutputChoice& choice() const { return choice_; }
 
  private:
   std::filesystem::path out_;
+  OutputChoice choice_;
   csv::Writer frames_;
 };
 
@@ -38,6 +71,9 @@ struct ResultFiles {
   std::filesystem::path sigma(Timestamp t) const { return dir / "sigma" / (std::to_string(t) + ".pfm"); }
   std::filesystem::path obstacle(Timestamp t) const { return dir / "obstacle" / (std::to_string(t) + ".png"); }
   std::filesystem::path overlay(Timestamp t) const { return dir / "overlay" / (std::to_string(t) + ".png"); }
+  std::filesystem::path edges(Timestamp t) const { return dir / "edges" / (std::to_string(t) + ".npz"); }
+  std::filesystem::path cloud(Timestamp t) const { return dir / "cloud" / (std::to_string(t) + ".ply"); }
+  std::filesystem::path cloud_world(Timestamp t) const { return dir / "cloud_world" / (std::to_string(t) + ".ply"); }
 };
 
 // A picture for people: the left image, reconstructed pixels coloured by

@@ -19,7 +19,7 @@ packages=(
   build-essential cmake pkg-config
   pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
   libeigen3-dev libopencv-dev libxsimd-dev libgtest-dev libbenchmark-dev
-  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
+  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libzip-dev
 )
 # The sanitizer build and the fuzz targets (test only): clang, its sanitizer
 # and libFuzzer runtimes, its OpenMP.

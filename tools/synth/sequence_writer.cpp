@@ -166,8 +166,10 @@ int write_sequence(const SynthOptions& opt, const fs::path& out, const Progress&
     cv::imwrite((mav / "cam1" / "data" / name).string(),
                 expose(right.radiance, gain * opt.imaging.right_gain, opt.imaging, noise_seed + 1));
     const FrameTruth ft = frame_truth(left, spec.scene, rig, left_pose(t), volume, ts);
-    pfm::write(out / "gt" / "disparity" / (std::to_string(ts) + ".pfm"), ft.disparity);
-    cv::imwrite((out / "gt" / "obstacle" / name).string(), ft.obstacle);
+    if (i % std::max(1, opt.gt_every) == 0) {
+      pfm::write(out / "gt" / "disparity" / (std::to_string(ts) + ".pfm"), ft.disparity);
+      cv::imwrite((out / "gt" / "obstacle" / name).string(), ft.obstacle);
+    }
     cam0 << std::to_string(ts) + "," + name;
     cam1 << std::to_string(ts) + "," + name;
     gt_frames << std::to_string(ts) + "," + std::to_string(int(ft.row.obstacle_in_volume)) + "," +

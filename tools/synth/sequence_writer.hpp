@@ -19,6 +19,9 @@ struct SynthOptions {
   std::uint64_t seed = 1;
   int width = 640, height = 480;
   int frames = 0;  // 0: the scene's own count
+  // gt/disparity and gt/obstacle at every gt_every-th frame (gt/frames.csv at
+  // all): a long sequence scored at sampled frames, as real datasets are.
+  int gt_every = 1;
   SceneVariant variant;
   RenderOptions render;
   Imaging imaging;
