@@ -87,6 +87,7 @@ configure_file(cmake/build_config.hpp.in ${PROJECT_BINARY_DIR}/generated/host/bu
 # (tests/simd_isolation.sh checks the program and the library).
 set(thinobs_simd_sources simd/backend.cpp simd/edges.cpp simd/distance.cpp simd/search.cpp)
 add_library(thinobs
+  host/io/calibration.cpp
   host/io/csv.cpp
   host/io/sensor_yaml.cpp
   host/io/sequence.cpp

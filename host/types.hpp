@@ -16,11 +16,17 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // m/s^2: the size of gravity, as the generator's IMU feels it and the host expects it.
 constexpr double kGravity = 9.81;
 
-// A camera as its EuRoC sensor.yaml describes it (pinhole, radial-tangential).
+// How a camera's lens bends: OpenCV's standard model (EuRoC's
+// radial-tangential, Kalibr's radtan) or its fisheye model (Kalibr's and
+// TUM-VI's equidistant, Kannala-Brandt).
+enum class DistortionModel { radial_tangential, equidistant };
+
+// A pinhole camera as its EuRoC sensor.yaml (or a calibration file) describes it.
 struct PinholeCamera {
   int width = 0, height = 0;
   double fu = 0, fv = 0, cu = 0, cv = 0;
-  std::array<double, 4> distortion{0, 0, 0, 0};  // k1, k2, p1, p2
+  DistortionModel distortion_model = DistortionModel::radial_tangential;
+  std::array<double, 4> distortion{0, 0, 0, 0};  // radial-tangential: k1, k2, p1, p2; equidistant: k1..k4
   Eigen::Isometry3d T_BS = Eigen::Isometry3d::Identity();  // body <- sensor
   double rate_hz = 0;
 };

@@ -100,6 +100,13 @@ add_test(NAME cli_bad_sensor_yaml_is_named
 set_tests_properties(cli_bad_sensor_yaml_is_named PROPERTIES
   PASS_REGULAR_EXPRESSION "error: .*broken-sequence/mav0/cam0/sensor.yaml:[0-9]+")
 
+# So does a --calib file of neither format.
+add_test(NAME cli_bad_calibration_says_why
+         COMMAND thinobs_cli run ${CMAKE_CURRENT_SOURCE_DIR}/data/euroc-v1-01-excerpt -o ${CMAKE_CURRENT_BINARY_DIR}/cli_calib
+                 --calib ${CMAKE_CURRENT_SOURCE_DIR}/data/euroc-v1-01-excerpt/mav0/cam0/data.csv)
+set_tests_properties(cli_bad_calibration_says_why PROPERTIES
+                     PASS_REGULAR_EXPRESSION "error: .*cam0/data.csv: neither a Kalibr camchain")
+
 # --device without the OpenCL backend would be ignored: it stops instead.
 add_test(NAME cli_device_needs_opencl
   COMMAND thinobs_cli run ${CMAKE_CURRENT_SOURCE_DIR}/data/broken-sequence -o ${CMAKE_BINARY_DIR}/test-tmp/device-out --device 0:0)

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <zip.h>
 
+#include <opencv2/videoio.hpp>
+
 #include "fixtures.hpp"
 #include "host/io/csv.hpp"
 #include "tools/eval/evaluate.hpp"
@@ -180,4 +182,42 @@ TEST(Outputs, DenseMapsOnlyAtGroundTruthFramesAndTheScoresAsWithAll) {
   const nlohmann::json summary = nlohmann::json::parse(std::ifstream(base / "default" / "summary.json"));
   EXPECT_EQ(summary["cloud_world_frame"], "ground truth");
   EXPECT_EQ(summary["samples"]["imu"]["dropped"], 0);
+}
+
+// --video: the overlays as an mp4 that OpenCV reads back, one picture per frame.
+TEST(Outputs, TheVideoHoldsOneFramePerFrame) {
+  const Sequence seq = Sequence::open(test::generated("cable", 12));
+  const fs::path run = test::scratch("video");
+  cli::RunOptions o;
+  o.report = {};
+  o.outputs = OutputChoice::parse("", OutputChoice::Dense::none);
+  o.outputs.video = run / "overlay.mp4";
+  const int written = cli::run_detector(seq, run / "run", o);
+  cv::VideoCapture video((run / "overlay.mp4").string());
+  ASSERT_TRUE(video.isOpened());
+  int frames = 0;
+  cv::Mat picture;
+  while (video.read(picture)) {
+    EXPECT_EQ(picture.cols, seq.geometry().width);
+    EXPECT_EQ(picture.rows, seq.geometry().height);
+    ++frames;
+  }
+  EXPECT_EQ(frames, written);
+  EXPECT_EQ(written, 12);
+  EXPECT_FALSE(fs::exists(run / "run" / "overlay")) << "the pictures go into the video only";
+}
+
+TEST(Outputs, AVideoThatCannotBeWrittenStopsBeforeAnyWork) {
+  const Sequence seq = Sequence::open(test::generated("cable", 12));
+  const fs::path run = test::scratch("video_bad");
+  cli::RunOptions o;
+  o.report = {};
+  o.outputs.video = run / "no_such_folder" / "overlay.mp4";
+  try {
+    cli::run_detector(seq, run / "run", o);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("overlay.mp4: cannot write the video"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(run / "run" / "frames.csv"));
 }

@@ -37,6 +37,7 @@ int run_demo(const fs::path& out) {
   std::cout << "Running the thin-obstacle detector (stereo, simd backend) ...\n";
   RunOptions ro;
   ro.outputs.overlay = true;
+  ro.outputs.video = out / "thinobs.mp4";
   run_detector(seq, det_dir, ro, progress_line("  thinobs"));
 
   std::cout << "Scoring (EVAL.md) ...\n";
@@ -49,6 +50,7 @@ int run_demo(const fs::path& out) {
   std::cout << "Sequence:  " << seq_dir.string() << "\n"
             << "Overlays:  " << (det_dir / "overlay").string() << " (detector), " << (run_dir / "overlay").string()
             << " (SGBM)\n"
+            << "Video:     " << (out / "thinobs.mp4").string() << " (detector)\n"
             << "Scores:    " << (out / "thinobs_eval.json").string() << ", " << (out / "sgbm_eval.json").string() << "\n"
             << "Plot:      " << (out / "curves.png").string() << "\n";
   return 0;

@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "run the thin-obstacle detector on a sequence");
   std::string run_seq, run_out, run_mode, run_backend, run_device, run_config;
   bool run_overlay = false, run_cloud = false;
-  std::string run_outputs = "obstacle,edges,dense", run_dense = "gt";
+  std::string run_outputs = "obstacle,edges,dense", run_dense = "gt", run_video, run_calib;
   run_cmd->add_option("SEQ", run_seq, "sequence folder")->required();
   run_cmd->add_option("-o,--out", run_out, "results folder")->required();
   run_cmd->add_option("--mode", run_mode, "stereo or mono")->check(CLI::IsMember({"stereo", "mono"}));
@@ -118,6 +118,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"all", "gt", "none"}))
       ->capture_default_str();
   run_cmd->add_flag("--overlay", run_overlay, "write overlay pictures (adds overlay to --outputs)");
+  run_cmd->add_option("--video", run_video, "write the overlays as a video (FILE.mp4)");
+  run_cmd->add_option("--calib", run_calib,
+                      "camera calibration replacing the sequence's sensor.yaml files: Kalibr camchain YAML or OpenCV "
+                      "FileStorage (K1 D1 K2 D2 R T)");
   run_cmd->add_flag("--cloud", run_cloud, "write PLY point clouds of the edges with depth (adds cloud to --outputs)");
   run_cmd->add_option("--config", run_config, "YAML configuration (see `thinobs config`); the options above override it");
 
@@ -178,7 +182,8 @@ int main(int argc, char** argv) {
       }
       o.outputs.overlay |= run_overlay;
       o.outputs.cloud |= run_cloud;
-      const Sequence seq = Sequence::open(run_seq, stderr_reporter());
+      o.outputs.video = run_video;
+      const Sequence seq = Sequence::open(run_seq, stderr_reporter(), run_calib);
       const int n = cli::run_detector(seq, run_out, o, cli::progress_line("run"));
       std::cerr << "wrote " << n << " frames to " << run_out << "\n";
       return 0;

@@ -135,7 +135,8 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     if (const auto problem = rig_problem(opt.config, g)) throw InputError::at(seq.dir() / "mav0" / "cam1" / "sensor.yaml", 0, *problem);
   StreamingDetector detector = streaming_detector_for(seq, opt.config, opt.report);
   SequenceFeed feed(seq);
-  ResultsWriter writer(out, opt.outputs);
+  if (seq.left_camera().rate_hz > 0) opt.outputs.video_fps = seq.left_camera().rate_hz;
+  ResultsWriter writer(out, opt.outputs, {g.width, g.height});
   // The world frame of cloud_world/: the ground truth's where there is one (a
   // map to inspect), else the odometry's (what the robot knows).
   struct {
@@ -220,10 +221,12 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
                        (choice.dense == OutputChoice::Dense::ground_truth && fs::exists(seq.gt_disparity_file(r.t)));
     FrameProducts products;
     const float max_sigma = static_cast<float>(opt.config.output_sigma_px);
-    if (dense || choice.overlay) dense_maps(r, g, max_sigma, products.disparity, products.sigma);
-    if (choice.obstacle || choice.overlay) products.obstacle = obstacle_mask(r, g);
-    if (choice.overlay)
-      products.overlay = draw_overlay(frame->left, products.disparity, products.obstacle, row, g.disparity_scale() / opt.config.volume.z_min);
+    if (dense || choice.overlays_drawn()) dense_maps(r, g, max_sigma, products.disparity, products.sigma);
+    if (choice.obstacle || choice.overlays_drawn()) products.obstacle = obstacle_mask(r, g);
+    if (choice.overlays_drawn()) {
+      products.overlay = draw_overlay(frame->left, products.disparity, products.obstacle, row,
+                                      overlay_legend(seq, g.disparity_scale() / opt.config.volume.z_min, r.t));
+    }
     if (!dense) products.disparity.release(), products.sigma.release();
     if (!choice.obstacle) products.obstacle.release();
     if (choice.edges) products.edges = &r.edges, products.disparity_per_inverse_depth = g.disparity_scale();

@@ -11,6 +11,7 @@ namespace {
 
 cv::Matx33d intrinsics(const PinholeCamera& c) { return {c.fu, 0, c.cu, 0, c.fv, c.cv, 0, 0, 1}; }
 cv::Vec4d distortion(const PinholeCamera& c) { return {c.distortion[0], c.distortion[1], c.distortion[2], c.distortion[3]}; }
+bool fisheye(const PinholeCamera& c) { return c.distortion_model == DistortionModel::equidistant; }
 bool zero_distortion(const PinholeCamera& c) {
   for (double d : c.distortion)
     if (d != 0) return false;
@@ -65,9 +66,17 @@ Rectifier::Rectifier(const PinholeCamera& left, const std::optional<PinholeCamer
       geometry_.fx = left.fu, geometry_.fy = left.fv, geometry_.cx = left.cu, geometry_.cy = left.cv;
       return;
     }
-    const cv::Mat K = cv::getOptimalNewCameraMatrix(intrinsics(left), distortion(left), size, 0.0);
-    cv::initUndistortRectifyMap(intrinsics(left), distortion(left), cv::Mat(), K, size, CV_16SC2, map_left_x_,
-                                map_left_y_);
+    cv::Mat K;
+    if (fisheye(left)) {
+      cv::fisheye::estimateNewCameraMatrixForUndistortRectify(intrinsics(left), distortion(left), size, cv::Matx33d::eye(), K,
+                                                              0.0);
+      cv::fisheye::initUndistortRectifyMap(intrinsics(left), distortion(left), cv::Matx33d::eye(), K, size, CV_16SC2,
+                                           map_left_x_, map_left_y_);
+    } else {
+      K = cv::getOptimalNewCameraMatrix(intrinsics(left), distortion(left), size, 0.0);
+      cv::initUndistortRectifyMap(intrinsics(left), distortion(left), cv::Mat(), K, size, CV_16SC2, map_left_x_,
+                                  map_left_y_);
+    }
     geometry_.fx = K.at<double>(0, 0), geometry_.fy = K.at<double>(1, 1);
     geometry_.cx = K.at<double>(0, 2), geometry_.cy = K.at<double>(1, 2);
     return;
@@ -93,12 +102,24 @@ Rectifier::Rectifier(const PinholeCamera& left, const std::optional<PinholeCamer
     for (int j = 0; j < 3; ++j) R(i, j) = T.linear()(i, j);
   }
   cv::Mat R1, R2, P1, P2, Q;
-  // alpha = 0: every rectified pixel sees the scene, no black border that would make edges.
-  cv::stereoRectify(intrinsics(left), distortion(left), intrinsics(*right), distortion(*right), size, R, t, R1, R2, P1,
-                    P2, Q, cv::CALIB_ZERO_DISPARITY, 0.0, size);
-  cv::initUndistortRectifyMap(intrinsics(left), distortion(left), R1, P1, size, CV_16SC2, map_left_x_, map_left_y_);
-  cv::initUndistortRectifyMap(intrinsics(*right), distortion(*right), R2, P2, size, CV_16SC2, map_right_x_,
-                              map_right_y_);
+  if (fisheye(left) != fisheye(*right))
+    throw std::invalid_argument("cam0 and cam1 use different distortion models: rectify them with one model");
+  if (fisheye(left)) {
+    // balance = 0: the rectified view holds only pixels that see the scene, as alpha = 0 below.
+    cv::fisheye::stereoRectify(intrinsics(left), distortion(left), intrinsics(*right), distortion(*right), size, R, t, R1,
+                               R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, size, 0.0, 1.0);
+    cv::fisheye::initUndistortRectifyMap(intrinsics(left), distortion(left), R1, P1, size, CV_16SC2, map_left_x_,
+                                         map_left_y_);
+    cv::fisheye::initUndistortRectifyMap(intrinsics(*right), distortion(*right), R2, P2, size, CV_16SC2, map_right_x_,
+                                         map_right_y_);
+  } else {
+    // alpha = 0: every rectified pixel sees the scene, no black border that would make edges.
+    cv::stereoRectify(intrinsics(left), distortion(left), intrinsics(*right), distortion(*right), size, R, t, R1, R2, P1,
+                      P2, Q, cv::CALIB_ZERO_DISPARITY, 0.0, size);
+    cv::initUndistortRectifyMap(intrinsics(left), distortion(left), R1, P1, size, CV_16SC2, map_left_x_, map_left_y_);
+    cv::initUndistortRectifyMap(intrinsics(*right), distortion(*right), R2, P2, size, CV_16SC2, map_right_x_,
+                                map_right_y_);
+  }
   geometry_.fx = P1.at<double>(0, 0), geometry_.fy = P1.at<double>(1, 1);
   geometry_.cx = P1.at<double>(0, 2), geometry_.cy = P1.at<double>(1, 2);
   geometry_.baseline = -P2.at<double>(0, 3) / P2.at<double>(0, 0);

@@ -1,6 +1,7 @@
 #pragma once
-// Rectification of a stereo pair (or undistortion of a single camera) from the
-// EuRoC sensor.yaml calibration. The maps are built once; an already
+// Rectification of a stereo pair (or undistortion of a single camera) from
+// its calibration: OpenCV's stereoRectify for radial-tangential lenses, its
+// fisheye model for equidistant ones. The maps are built once; an already
 // rectified pair passes through untouched, bit for bit.
 #include <opencv2/core.hpp>
 #include <optional>

@@ -71,14 +71,7 @@ Eigen::Isometry3d transform(const YAML::Node& root, const fs::path& file) {
   const std::vector<double> d = numbers(key(t, "data", file), 16, file, "T_BS.data");
   Eigen::Matrix4d m;
   for (int i = 0; i < 16; ++i) m(i / 4, i % 4) = d[i];
-  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
-  if ((R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-3 || R.determinant() < 0)
-    throw InputError::at(file, line_of(t), "T_BS rotation is not a rotation");
-  if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
-    throw InputError::at(file, line_of(t), "T_BS last row must be 0 0 0 1");
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.matrix() = m;
-  return T;
+  return rigid_transform(m, file, line_of(t), "T_BS");
 }
 
 std::string list(const std::vector<double>& v) {
@@ -105,6 +98,27 @@ void write_text(const fs::path& file, const std::string& text) {
 
 }  // namespace
 
+Eigen::Isometry3d rigid_transform(const Eigen::Matrix4d& m, const fs::path& file, int line, const std::string& name) {
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  if (!m.allFinite()) throw InputError::at(file, line, name + ": expected finite numbers");
+  if ((R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-3 || R.determinant() < 0)
+    throw InputError::at(file, line, name + " rotation is not a rotation");
+  if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
+    throw InputError::at(file, line, name + " last row must be 0 0 0 1");
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.matrix() = m;
+  return T;
+}
+
+void check_intrinsics(const PinholeCamera& c, const fs::path& file, int line) {
+  if (!(c.width >= 1 && c.height >= 1)) throw InputError::at(file, line, "the resolution must be positive");
+  if (!(c.fu > 0 && c.fv > 0)) throw InputError::at(file, line, "focal lengths must be positive");
+  if (!(c.cu >= 0 && c.cu <= c.width && c.cv >= 0 && c.cv <= c.height))
+    throw InputError::at(file, line,
+                         "the principal point (cu, cv) must lie inside the " + std::to_string(c.width) + "x" +
+                             std::to_string(c.height) + " image");
+}
+
 PinholeCamera read_camera(const fs::path& file) {
   return guarded(file, [&] {
     const YAML::Node n = load(file);
@@ -121,13 +135,14 @@ PinholeCamera read_camera(const fs::path& file) {
       throw InputError::at(file, line_of(n["camera_model"]), "only camera_model: pinhole is supported");
     const auto k = numbers(key(n, "intrinsics", file), 4, file, "intrinsics");
     c.fu = k[0], c.fv = k[1], c.cu = k[2], c.cv = k[3];
-    if (!(c.fu > 0 && c.fv > 0)) throw InputError::at(file, line_of(n["intrinsics"]), "focal lengths must be positive");
-    if (!(c.cu >= 0 && c.cu <= c.width && c.cv >= 0 && c.cv <= c.height))
-      throw InputError::at(file, line_of(n["intrinsics"]),
-                           "the principal point (cu, cv) must lie inside the " + std::to_string(c.width) + "x" +
-                               std::to_string(c.height) + " image");
-    if (n["distortion_model"] && n["distortion_model"].as<std::string>() != "radial-tangential")
-      throw InputError::at(file, line_of(n["distortion_model"]), "only distortion_model: radial-tangential is supported");
+    check_intrinsics(c, file, line_of(n["intrinsics"]));
+    if (n["distortion_model"]) {
+      const std::string model = n["distortion_model"].as<std::string>();
+      if (model == "equidistant") c.distortion_model = DistortionModel::equidistant;
+      else if (model != "radial-tangential")
+        throw InputError::at(file, line_of(n["distortion_model"]),
+                             "distortion_model '" + model + "': radial-tangential or equidistant");
+    }
     if (n["distortion_coefficients"]) {
       const auto d = numbers(n["distortion_coefficients"], 4, file, "distortion_coefficients");
       for (int i = 0; i < 4; ++i) c.distortion[i] = d[i];
@@ -194,7 +209,8 @@ void write_camera(const fs::path& file, const PinholeCamera& c, const std::strin
   s << "%YAML:1.0\nsensor_type: camera\ncomment: " << comment << "\n\n"
     << transform_block(c.T_BS) << "\nrate_hz: " << c.rate_hz << "\nresolution: [" << c.width << ", " << c.height
     << "]\ncamera_model: pinhole\nintrinsics: " << list({c.fu, c.fv, c.cu, c.cv})
-    << " #fu, fv, cu, cv\ndistortion_model: radial-tangential\ndistortion_coefficients: "
+    << " #fu, fv, cu, cv\ndistortion_model: "
+    << (c.distortion_model == DistortionModel::equidistant ? "equidistant" : "radial-tangential") << "\ndistortion_coefficients: "
     << list({c.distortion[0], c.distortion[1], c.distortion[2], c.distortion[3]}) << "\n";
   write_text(file, s.str());
 }

@@ -3,13 +3,14 @@
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 
+#include "host/io/calibration.hpp"
 #include "host/io/csv.hpp"
 #include "host/io/sensor_yaml.hpp"
 
 namespace thinobs {
 namespace fs = std::filesystem;
 
-Sequence Sequence::open(const fs::path& dir, Reporter report) {
+Sequence Sequence::open(const fs::path& dir, Reporter report, const fs::path& calibration) {
   Sequence s;
   s.dir_ = dir;
   s.report_ = std::move(report);
@@ -17,12 +18,27 @@ Sequence Sequence::open(const fs::path& dir, Reporter report) {
   if (!fs::is_directory(mav)) throw InputError::at(dir, 0, "not a sequence: no mav0/ folder");
 
   const fs::path cam0 = mav / "cam0", cam1 = mav / "cam1";
-  s.left_camera_ = yaml::read_camera(cam0 / "sensor.yaml");
+  if (calibration.empty()) s.left_camera_ = yaml::read_camera(cam0 / "sensor.yaml");
   auto left_list = csv::read_image_list(cam0 / "data.csv", [&](Severity, const std::string& m) {
     ++s.dropped_rows_;
     s.report_.warning(m);
   });
-  if (fs::exists(cam1)) s.right_camera_ = yaml::read_camera(cam1 / "sensor.yaml");
+  if (fs::exists(cam1) && calibration.empty()) s.right_camera_ = yaml::read_camera(cam1 / "sensor.yaml");
+  const fs::path imu = mav / "imu0";
+  if (fs::exists(imu / "data.csv")) s.imu_sensor_ = fs::exists(imu / "sensor.yaml") ? yaml::read_imu(imu / "sensor.yaml") : ImuSensor{};
+  if (!calibration.empty()) {
+    // Its cameras placed in the body frame by the IMU's mounting, or by where
+    // cam0's sensor.yaml (if any) puts the left camera.
+    const Eigen::Isometry3d T_B_left =
+        fs::exists(cam0 / "sensor.yaml") ? yaml::read_camera(cam0 / "sensor.yaml").T_BS : Eigen::Isometry3d::Identity();
+    const StereoCalibration c = in_body_frame(read_calibration(calibration),
+                                              s.imu_sensor_ ? s.imu_sensor_->T_BS : Eigen::Isometry3d::Identity(), T_B_left);
+    s.left_camera_ = c.left;
+    if (fs::exists(cam1)) {
+      if (!c.right) throw InputError::at(calibration, 0, "has no second camera for the sequence's cam1");
+      s.right_camera_ = c.right;
+    }
+  }
 
   std::map<Timestamp, csv::ImageEntry> right_by_time;
   if (s.right_camera_)
@@ -46,14 +62,10 @@ Sequence Sequence::open(const fs::path& dir, Reporter report) {
   try {
     s.rectifier_ = std::make_shared<Rectifier>(s.left_camera_, s.right_camera_);
   } catch (const std::invalid_argument& e) {
-    throw InputError::at(cam1 / "sensor.yaml", 0, e.what());
+    throw InputError::at(calibration.empty() ? cam1 / "sensor.yaml" : calibration, 0, e.what());
   }
 
-  const fs::path imu = mav / "imu0";
-  if (fs::exists(imu / "data.csv")) {
-    s.imu_sensor_ = fs::exists(imu / "sensor.yaml") ? yaml::read_imu(imu / "sensor.yaml") : ImuSensor{};
-    s.imu_ = csv::read_imu(imu / "data.csv", s.report_);
-  }
+  if (fs::exists(imu / "data.csv")) s.imu_ = csv::read_imu(imu / "data.csv", s.report_);
   if (fs::exists(mav / "odom0" / "data.csv")) s.odometry_ = csv::read_poses(mav / "odom0" / "data.csv", s.report_);
   const fs::path sonar = mav / "sonar0";
   if (fs::exists(sonar / "data.csv")) {

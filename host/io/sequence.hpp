@@ -24,7 +24,9 @@ struct StereoFrame {
 
 class Sequence {
  public:
-  static Sequence open(const std::filesystem::path& dir, Reporter report = {});
+  // calibration: a Kalibr or OpenCV calibration file (host/io/calibration.hpp)
+  // that replaces the cameras' sensor.yaml files; empty: those files.
+  static Sequence open(const std::filesystem::path& dir, Reporter report = {}, const std::filesystem::path& calibration = {});
 
   const std::filesystem::path& dir() const { return dir_; }
   std::string name() const { return dir_.filename().string(); }

@@ -61,7 +61,7 @@ int run_sgbm(const Sequence& seq, const std::filesystem::path& out, const SgbmOp
   const auto sgbm = make_sgbm(g.width, opt.three_way);
   OutputChoice choice = OutputChoice::all_dense();
   choice.overlay = opt.overlay;
-  ResultsWriter writer(out, choice);
+  ResultsWriter writer(out, choice, {g.width, g.height});
   const cv::Mat1f no_sigma(g.height, g.width, std::numeric_limits<float>::quiet_NaN());
   const int min_pixels = std::max(1, static_cast<int>(std::lround(opt.min_obstacle_share * g.width * g.height)));
   int written = 0, skipped = 0;
@@ -87,9 +87,9 @@ int run_sgbm(const Sequence& seq, const std::filesystem::path& out, const SgbmOp
     r.alarm = r.vision_alarm || r.sonar_alarm;
     r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     total_ms += r.ms;
-    const double max_disp = sgbm->getNumDisparities();
     writer.write(r, disparity, no_sigma, obstacle,
-                 opt.overlay ? draw_overlay(frame->left, disparity, obstacle, r, max_disp) : cv::Mat());
+                 opt.overlay ? draw_overlay(frame->left, disparity, obstacle, r, overlay_legend(seq, sgbm->getNumDisparities(), r.t))
+                             : cv::Mat());
     ++written;
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(seq.frame_count()));
   }

@@ -5,10 +5,12 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
 #include <string>
 #include <vector>
 
 #include "host/io/csv.hpp"
+#include "host/io/sequence.hpp"
 #include "host/pipeline/detector.hpp"
 #include "host/types.hpp"
 #include "tools/io/point_cloud.hpp"
@@ -20,6 +22,9 @@ struct OutputChoice {
   enum class Dense { all, ground_truth, none };  // the frames that get dense disparity and sigma maps
   bool obstacle = true, edges = true, overlay = false, cloud = false;
   Dense dense = Dense::ground_truth;
+  std::filesystem::path video;  // non-empty: the overlays also go into this video (mp4)
+  double video_fps = 20;
+  bool overlays_drawn() const { return overlay || !video.empty(); }
   // "obstacle,edges,dense,overlay,cloud": the per-frame files named; throws
   // std::invalid_argument naming an unknown one. Dense frames keep `dense`.
   static OutputChoice parse(const std::string& list, Dense dense);
@@ -44,7 +49,10 @@ struct FrameProducts {
 
 class ResultsWriter {
  public:
-  explicit ResultsWriter(const std::filesystem::path& out, const OutputChoice& choice = OutputChoice::all_dense());
+  // frame_size: the overlays' (for the video; opened here, so that a video
+  // that cannot be written stops before any work).
+  explicit ResultsWriter(const std::filesystem::path& out, const OutputChoice& choice = OutputChoice::all_dense(),
+                         cv::Size frame_size = {});
 
   void write(const ResultFrame& frame, const FrameProducts& products);
   // A dense method's frame: disparity, sigma, obstacle mask and an optional overlay.
@@ -57,6 +65,7 @@ class ResultsWriter {
  private:
   std::filesystem::path out_;
   OutputChoice choice_;
+  cv::VideoWriter video_;  // before frames_: a video that cannot be opened leaves no frames.csv
   csv::Writer frames_;
 };
 
@@ -76,9 +85,22 @@ struct ResultFiles {
   std::filesystem::path cloud_world(Timestamp t) const { return dir / "cloud_world" / (std::to_string(t) + ".ply"); }
 };
 
+// What an overlay's legend needs beside the frame.
+struct OverlayLegend {
+  double disparity_per_inverse_depth = 0;  // B*f [px m]: the colour bar's metres
+  double max_disparity = 0;                // px: the nearest colour (red); 0 is the farthest (blue)
+  const SonarRing* ring = nullptr;         // with `sonar`: the ring drawn with its ranges
+  const SonarReading* sonar = nullptr;     // the latest reading at the frame's time
+};
+
+// A sequence's legend at frame time t: its geometry's B*f, its ring and the latest reading by then.
+OverlayLegend overlay_legend(const Sequence& seq, double max_disparity, Timestamp t);
+
 // A picture for people: the left image, reconstructed pixels coloured by
-// disparity (near = red, far = blue), obstacle pixels magenta, the alarms written on it.
+// disparity (near = red, far = blue), obstacle pixels magenta, the alarms
+// written on it; a legend with the colour bar in metres and the obstacle
+// colour, and the sonar ring seen from above with each sonar's range.
 cv::Mat draw_overlay(const cv::Mat& left_grey, const cv::Mat& disparity, const cv::Mat& obstacle,
-                     const ResultFrame& frame, double max_disparity);
+                     const ResultFrame& frame, const OverlayLegend& legend);
 
 }  // namespace thinobs
