@@ -15,6 +15,7 @@
 #include "tools/demo.hpp"
 #include "tools/eval/evaluate.hpp"
 #include "tools/import_middlebury.hpp"
+#include "tools/live.hpp"
 #include "tools/progress.hpp"
 #include "tools/run.hpp"
 #include "tools/synth_cli.hpp"
@@ -125,6 +126,22 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--cloud", run_cloud, "write PLY point clouds of the edges with depth (adds cloud to --outputs)");
   run_cmd->add_option("--config", run_config, "YAML configuration (see `thinobs config`); the options above override it");
 
+  // live
+  auto* live_cmd = app.add_subcommand("live", "run the detector on cameras or video files (cv::VideoCapture), printing alarms");
+  cli::LiveOptions live;
+  std::string live_config, live_backend;
+  live_cmd->add_option("--left", live.left, "left camera: a device number (0, 1, ...) or a video file")->required();
+  live_cmd->add_option("--right", live.right, "right camera: a device number or a video file");
+  live_cmd->add_flag("--side-by-side", live.side_by_side, "--left holds both views side by side (one-device stereo cameras)");
+  live_cmd->add_option("--calib", live.calibration, "calibration: Kalibr camchain YAML or OpenCV FileStorage")->required();
+  live_cmd->add_option("--config", live_config, "YAML configuration (see `thinobs config`)");
+  live_cmd->add_option("--backend", live_backend, "data-parallel backend: simd (default), ref or opencl")
+      ->check(CLI::IsMember(std::vector<std::string>(std::begin(kBackendNames), std::end(kBackendNames))));
+  live_cmd->add_flag("--display", live.display, "show the overlay in a window (where there is a display)");
+  live_cmd->add_option("-o,--out", live.out, "also write frames.csv, obstacle masks and edge lists here");
+  live_cmd->add_option("--fps", live.fps, "a video file's frame rate for its timestamps (default: the file's own)");
+  live_cmd->add_option("--max-frames", live.max_frames, "stop after this many frames (default: when the input ends, or Ctrl-C)");
+
   auto* devices_cmd = app.add_subcommand("devices", "list the OpenCL devices that --device can name");
 
   auto* config_cmd = app.add_subcommand("config", "print the detector's configuration file with every default");
@@ -186,6 +203,13 @@ int main(int argc, char** argv) {
       const Sequence seq = Sequence::open(run_seq, stderr_reporter(), run_calib);
       const int n = cli::run_detector(seq, run_out, o, cli::progress_line("run"));
       std::cerr << "wrote " << n << " frames to " << run_out << "\n";
+      return 0;
+    }
+    if (*live_cmd) {
+      if (!live_config.empty()) load_config(live_config, live.config);  // before any work
+      if (!live_backend.empty()) live.config.backend = live_backend;
+      const int n = cli::run_live(live, stderr_reporter());
+      std::cerr << "processed " << n << " frames\n";
       return 0;
     }
     if (*devices_cmd) {

@@ -58,27 +58,6 @@ nlohmann::json configuration_json(const DetectorConfig& config) {
   return convert(YAML::Load(config_yaml(config)));
 }
 
-// Each edge with a usable depth (disparity sigma at most max_sigma_px) at its pixel, NaN elsewhere.
-void dense_maps(const FrameResult& r, const RectifiedGeometry& g, float max_sigma_px, cv::Mat& disparity, cv::Mat& sigma) {
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  cv::Mat1f d(g.height, g.width, nan), s(g.height, g.width, nan);
-  const double bf = g.disparity_scale();
-  for (const DetectedEdge& e : r.edges) {
-    // An edge whose depth is still a guess is not a reconstruction: it stays out of the disparity.
-    if (!(e.rho > 0) || e.sigma * bf > max_sigma_px) continue;
-    d(e.y, e.x) = static_cast<float>(e.rho * bf);
-    s(e.y, e.x) = static_cast<float>(e.sigma * bf);
-  }
-  disparity = d, sigma = s;
-}
-
-cv::Mat obstacle_mask(const FrameResult& r, const RectifiedGeometry& g) {
-  cv::Mat1b obstacle(g.height, g.width, uchar(0));
-  for (const DetectedEdge& e : r.edges)
-    if (e.obstacle) obstacle(e.y, e.x) = 255;
-  return obstacle;
-}
-
 // The edges of dense_maps as points of the left camera frame, at their
 // subpixel positions; coloured by depth up to far_m (near red, far blue, as
 // the overlay), obstacles magenta.
@@ -206,16 +185,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     }
     if (r.used()) previous = frame->t;  // a frozen frame's motion goes into the next frame's prior
 
-    ResultFrame row;
-    row.t = r.t;
-    row.vision_alarm = r.vision_alarm;
-    row.sonar_alarm = r.sonar_alarm;
-    row.alarm = r.alarm;
-    row.n_edges = static_cast<int>(r.edges.size());
-    row.n_obstacle_edges = r.obstacle_edges;
-    row.nearest_obstacle_m = r.nearest_obstacle_m;
-    row.ms = r.ms.total;
-    row.vision_ok = r.blind == Blindness::none;
+    const ResultFrame row = result_row(r);
     const OutputChoice& choice = opt.outputs;
     const bool dense = choice.dense == OutputChoice::Dense::all ||
                        (choice.dense == OutputChoice::Dense::ground_truth && fs::exists(seq.gt_disparity_file(r.t)));

@@ -178,6 +178,13 @@ struct OpenCvStereo {
 }  // namespace
 
 StereoCalibration read_calibration(const fs::path& file) {
+  if (fs::is_directory(file)) {
+    StereoCalibration cal;
+    cal.reference = StereoCalibration::Reference::body;
+    cal.left = yaml::read_camera(file / "cam0" / "sensor.yaml");
+    if (fs::exists(file / "cam1" / "sensor.yaml")) cal.right = yaml::read_camera(file / "cam1" / "sensor.yaml");
+    return cal;
+  }
   std::ifstream in(file);
   if (!in) throw InputError::at(file, 0, fs::exists(file) ? "cannot be read" : "file is missing");
   std::string first;
@@ -194,6 +201,7 @@ StereoCalibration read_calibration(const fs::path& file) {
 }
 
 StereoCalibration in_body_frame(StereoCalibration c, const Eigen::Isometry3d& T_B_imu, const Eigen::Isometry3d& T_B_left) {
+  if (c.reference == StereoCalibration::Reference::body) return c;
   const Eigen::Isometry3d& base = c.reference == StereoCalibration::Reference::imu ? T_B_imu : T_B_left;
   c.left.T_BS = base * c.left.T_BS;
   if (c.right) c.right->T_BS = base * c.right->T_BS;

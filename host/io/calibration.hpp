@@ -5,7 +5,8 @@
 //    T_cam_imu and/or T_cn_cnm1);
 //  - OpenCV FileStorage stereo calibration (K1 D1 K2 D2 R T, image_width,
 //    image_height; optional distortion_model: radtan or equidistant), as
-//    cv::stereoCalibrate's results are written.
+//    cv::stereoCalibrate's results are written;
+//  - a EuRoC folder (mav0/ of a sequence) with cam0/ and cam1/ sensor.yaml.
 // Every error names the file (and the line, for Kalibr's YAML).
 #include <filesystem>
 #include <optional>
@@ -15,15 +16,16 @@
 namespace thinobs {
 
 struct StereoCalibration {
-  // What the cameras' T_BS are relative to: the IMU (Kalibr's T_cam_imu), or
-  // the left camera where the file knows no IMU (its T_BS the identity).
-  enum class Reference { imu, left_camera };
+  // What the cameras' T_BS are relative to: the IMU (Kalibr's T_cam_imu), the
+  // left camera where the file knows no IMU (its T_BS the identity), or the
+  // body frame itself (EuRoC's sensor.yaml).
+  enum class Reference { imu, left_camera, body };
   PinholeCamera left;
   std::optional<PinholeCamera> right;
   Reference reference = Reference::left_camera;
 };
 
-// Reads either format (OpenCV's by its %YAML:1.0 header or its K1 key, Kalibr's by cam0).
+// Reads any of them (a folder: EuRoC's; OpenCV's by its %YAML:1.0 header or its K1 key; Kalibr's by cam0).
 StereoCalibration read_calibration(const std::filesystem::path& file);
 
 // The cameras with T_BS in the body frame: T_B_imu (the IMU's mounting) for

@@ -160,7 +160,7 @@ void draw_colour_bar(cv::Mat& bgr, const OverlayLegend& legend, double s) {
     const int x = origin.x + static_cast<int>(std::lround((w - 1) * near_m / m));
     cv::line(bgr, {x, origin.y - 2}, {x, origin.y + h + 2}, white, 1);
     char label[16];
-    std::snprintf(label, sizeof label, m < 10 ? "%.1f" : "%.0f", m);
+    std::snprintf(label, sizeof label, "%.2g", m);
     cv::putText(bgr, label, {x - static_cast<int>(8 * s), origin.y + h + static_cast<int>(14 * s)}, cv::FONT_HERSHEY_SIMPLEX,
                 0.4 * s, white, 1);
   }
@@ -191,6 +191,39 @@ void draw_sonar_ring(cv::Mat& bgr, const SonarRing& ring, const SonarReading& re
 }
 
 }  // namespace
+
+// Each edge with a usable depth (disparity sigma at most max_sigma_px) at its pixel, NaN elsewhere.
+void dense_maps(const FrameResult& r, const RectifiedGeometry& g, float max_sigma_px, cv::Mat& disparity, cv::Mat& sigma) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  cv::Mat1f d(g.height, g.width, nan), s(g.height, g.width, nan);
+  const double bf = g.disparity_scale();
+  for (const DetectedEdge& e : r.edges) {
+    // An edge whose depth is still a guess is not a reconstruction: it stays out of the disparity.
+    if (!(e.rho > 0) || e.sigma * bf > max_sigma_px) continue;
+    d(e.y, e.x) = static_cast<float>(e.rho * bf);
+    s(e.y, e.x) = static_cast<float>(e.sigma * bf);
+  }
+  disparity = d, sigma = s;
+}
+
+cv::Mat obstacle_mask(const FrameResult& r, const RectifiedGeometry& g) {
+  cv::Mat1b obstacle(g.height, g.width, uchar(0));
+  for (const DetectedEdge& e : r.edges)
+    if (e.obstacle) obstacle(e.y, e.x) = 255;
+  return obstacle;
+}
+
+ResultFrame result_row(const FrameResult& r) {
+  ResultFrame row;
+  row.t = r.t;
+  row.vision_alarm = r.vision_alarm, row.sonar_alarm = r.sonar_alarm, row.alarm = r.alarm;
+  row.n_edges = static_cast<int>(r.edges.size());
+  row.n_obstacle_edges = r.obstacle_edges;
+  row.nearest_obstacle_m = r.nearest_obstacle_m;
+  row.ms = r.ms.total;
+  row.vision_ok = r.blind == Blindness::none;
+  return row;
+}
 
 OverlayLegend overlay_legend(const Sequence& seq, double max_disparity, Timestamp t) {
   OverlayLegend legend;

@@ -85,6 +85,14 @@ struct ResultFiles {
   std::filesystem::path cloud_world(Timestamp t) const { return dir / "cloud_world" / (std::to_string(t) + ".ply"); }
 };
 
+// A detector's frame as the files hold it: its frames.csv row; the disparity
+// and sigma of each edge with a usable depth (its disparity sigma at most
+// max_sigma_px, DetectorConfig::output_sigma_px), NaN elsewhere; the mask of its
+// obstacle edges.
+ResultFrame result_row(const FrameResult& r);
+void dense_maps(const FrameResult& r, const RectifiedGeometry& g, float max_sigma_px, cv::Mat& disparity, cv::Mat& sigma);
+cv::Mat obstacle_mask(const FrameResult& r, const RectifiedGeometry& g);
+
 // What an overlay's legend needs beside the frame.
 struct OverlayLegend {
   double disparity_per_inverse_depth = 0;  // B*f [px m]: the colour bar's metres

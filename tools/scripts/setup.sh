@@ -23,7 +23,8 @@ packages=(
 )
 # The sanitizer build and the fuzz targets (test only): clang, its sanitizer
 # and libFuzzer runtimes, its OpenMP.
-if [ "$what" = test ]; then packages+=(clang-14 libclang-rt-14-dev libomp-14-dev); fi
+# ffmpeg makes the video files `thinobs live` is tested on.
+if [ "$what" = test ]; then packages+=(clang-14 libclang-rt-14-dev libomp-14-dev ffmpeg); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
