@@ -94,6 +94,33 @@ std::vector<CloudPoint> transformed(std::vector<CloudPoint> points, const Eigen:
   return points;
 }
 
+// The files of frame r that the run's choice names (the dense maps at the
+// frames it names), and what the overlay needs.
+FrameProducts frame_products(const FrameResult& r, const ResultFrame& row, const cv::Mat1b& left, const Sequence& seq,
+                             const RunOptions& opt, const std::vector<PoseSample>& world_poses) {
+  const OutputChoice& choice = opt.outputs;
+  const RectifiedGeometry& g = seq.geometry();
+  const bool dense = choice.dense == OutputChoice::Dense::all ||
+                     (choice.dense == OutputChoice::Dense::ground_truth && fs::exists(seq.gt_disparity_file(r.t)));
+  FrameProducts products;
+  const float max_sigma = static_cast<float>(opt.config.output_sigma_px);
+  if (dense || choice.overlays_drawn()) dense_maps(r, g, max_sigma, products.disparity, products.sigma);
+  if (choice.obstacle || choice.overlays_drawn()) products.obstacle = obstacle_mask(r, g);
+  if (choice.overlays_drawn())
+    products.overlay = draw_overlay(left, products.disparity, products.obstacle, row,
+                                    overlay_legend(seq, g.disparity_scale() / opt.config.volume.z_min, r.t));
+  if (!dense) products.disparity.release(), products.sigma.release();
+  if (!choice.obstacle) products.obstacle.release();
+  if (choice.edges) products.edges = &r.edges, products.disparity_per_inverse_depth = g.disparity_scale();
+  if (choice.cloud) {
+    products.cloud_camera = camera_cloud(r, g, max_sigma, opt.config.volume.z_max);
+    const std::optional<Eigen::Isometry3d> T_world_body = interpolate_pose(world_poses, r.t);
+    products.has_world_cloud = T_world_body.has_value();
+    if (T_world_body) products.cloud_world = transformed(products.cloud_camera, *T_world_body * g.T_B_C);
+  }
+  return products;
+}
+
 }  // namespace
 
 int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const std::function<void(int, int)>& progress) {
@@ -186,26 +213,7 @@ int run_detector(const Sequence& seq, const fs::path& out, RunOptions opt, const
     if (r.used()) previous = frame->t;  // a frozen frame's motion goes into the next frame's prior
 
     const ResultFrame row = result_row(r);
-    const OutputChoice& choice = opt.outputs;
-    const bool dense = choice.dense == OutputChoice::Dense::all ||
-                       (choice.dense == OutputChoice::Dense::ground_truth && fs::exists(seq.gt_disparity_file(r.t)));
-    FrameProducts products;
-    const float max_sigma = static_cast<float>(opt.config.output_sigma_px);
-    if (dense || choice.overlays_drawn()) dense_maps(r, g, max_sigma, products.disparity, products.sigma);
-    if (choice.obstacle || choice.overlays_drawn()) products.obstacle = obstacle_mask(r, g);
-    if (choice.overlays_drawn()) {
-      products.overlay = draw_overlay(frame->left, products.disparity, products.obstacle, row,
-                                      overlay_legend(seq, g.disparity_scale() / opt.config.volume.z_min, r.t));
-    }
-    if (!dense) products.disparity.release(), products.sigma.release();
-    if (!choice.obstacle) products.obstacle.release();
-    if (choice.edges) products.edges = &r.edges, products.disparity_per_inverse_depth = g.disparity_scale();
-    if (choice.cloud) {
-      products.cloud_camera = camera_cloud(r, g, max_sigma, opt.config.volume.z_max);
-      const std::optional<Eigen::Isometry3d> T_world_body = interpolate_pose(world.poses, r.t);
-      products.has_world_cloud = T_world_body.has_value();
-      if (T_world_body) products.cloud_world = transformed(products.cloud_camera, *T_world_body * g.T_B_C);
-    }
+    const FrameProducts products = frame_products(r, row, frame->left, seq, opt, world.poses);
     writer.write(row, products);
     frame_ms.push_back(r.ms);
     sum.edges += r.ms.edges, sum.distance += r.ms.distance, sum.tracking += r.ms.tracking, sum.stereo += r.ms.stereo;
