@@ -140,11 +140,16 @@ if(NOT THINOBS_SANITIZE)
     PASS_REGULAR_EXPRESSION "alarms equal thinobs run's" ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
 endif()
 
-# thinobs live on video files of a generated sequence: the alarms of thinobs run.
-add_test(NAME live_video_gives_the_runs_alarms
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/test_live.sh $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/test-tmp/live)
-set_tests_properties(live_video_gives_the_runs_alarms PROPERTIES TIMEOUT 600
-  PASS_REGULAR_EXPRESSION "live alarms equal thinobs run's" ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+# thinobs live on video files of a generated sequence: the alarms of thinobs
+# run. Not under the sanitizers: four whole runs of the program there take
+# over ten minutes, and the detector they run is under the sanitizers in the
+# suite already.
+if(NOT THINOBS_SANITIZE)
+  add_test(NAME live_video_gives_the_runs_alarms
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/test_live.sh $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/test-tmp/live)
+  set_tests_properties(live_video_gives_the_runs_alarms PROPERTIES TIMEOUT 600
+    PASS_REGULAR_EXPRESSION "live alarms equal thinobs run's" ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+endif()
 
 # A shared library links only what its build has in it (no libOpenCL without
 # OpenCL, no OpenMP runtime without OpenMP).

@@ -63,7 +63,7 @@ struct Kalibr {
     c.width = static_cast<int>(res[0]), c.height = static_cast<int>(res[1]);
     const auto k = numbers(key(n, name, "intrinsics"), 4, name + ".intrinsics");
     c.fu = k[0], c.fv = k[1], c.cu = k[2], c.cv = k[3];
-    yaml::check_intrinsics(c, file, line(n["intrinsics"]));
+    yaml::check_intrinsics(c, file, line(n["intrinsics"]), name);
     const std::string distortion = key(n, name, "distortion_model").as<std::string>();
     if (distortion == "equidistant") c.distortion_model = DistortionModel::equidistant;
     else if (distortion != "radtan" && distortion != "none")
@@ -124,7 +124,7 @@ struct OpenCvStereo {
     c.width = width, c.height = height;
     const cv::Mat K = matrix(fs, K_name, 3, 3);
     c.fu = K.at<double>(0, 0), c.fv = K.at<double>(1, 1), c.cu = K.at<double>(0, 2), c.cv = K.at<double>(1, 2);
-    yaml::check_intrinsics(c, file, 0);
+    yaml::check_intrinsics(c, file, 0, K_name);
     c.distortion_model = model;
     cv::Mat D;
     fs[D_name] >> D;
@@ -142,12 +142,16 @@ struct OpenCvStereo {
   }
 
   StereoCalibration read() const {
-    cv::FileStorage fs;
     try {
-      fs.open(file.string(), cv::FileStorage::READ);
-    } catch (const cv::Exception& e) {
-      throw InputError::at(file, 0, std::string("not a readable OpenCV FileStorage file: ") + e.what());
+      return parse();
+    } catch (const cv::Exception& e) {  // a node of another type than asked for
+      throw InputError::at(file, 0, std::string("not a readable OpenCV stereo calibration: ") + e.what());
     }
+  }
+
+  StereoCalibration parse() const {
+    cv::FileStorage fs;
+    fs.open(file.string(), cv::FileStorage::READ);
     if (!fs.isOpened()) throw InputError::at(file, 0, "not a readable OpenCV FileStorage file");
     const int width = static_cast<int>(fs["image_width"].real()), height = static_cast<int>(fs["image_height"].real());
     if (fs["image_width"].empty() || fs["image_height"].empty())

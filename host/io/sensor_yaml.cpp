@@ -110,12 +110,13 @@ Eigen::Isometry3d rigid_transform(const Eigen::Matrix4d& m, const fs::path& file
   return T;
 }
 
-void check_intrinsics(const PinholeCamera& c, const fs::path& file, int line) {
-  if (!(c.width >= 1 && c.height >= 1)) throw InputError::at(file, line, "the resolution must be positive");
-  if (!(c.fu > 0 && c.fv > 0)) throw InputError::at(file, line, "focal lengths must be positive");
+void check_intrinsics(const PinholeCamera& c, const fs::path& file, int line, const std::string& what) {
+  const std::string camera = what.empty() ? "" : what + ": ";
+  if (!(c.width >= 1 && c.height >= 1)) throw InputError::at(file, line, camera + "the resolution must be positive");
+  if (!(c.fu > 0 && c.fv > 0)) throw InputError::at(file, line, camera + "focal lengths must be positive");
   if (!(c.cu >= 0 && c.cu <= c.width && c.cv >= 0 && c.cv <= c.height))
     throw InputError::at(file, line,
-                         "the principal point (cu, cv) must lie inside the " + std::to_string(c.width) + "x" +
+                         camera + "the principal point (cu, cv) must lie inside the " + std::to_string(c.width) + "x" +
                              std::to_string(c.height) + " image");
 }
 

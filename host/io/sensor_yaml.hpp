@@ -18,7 +18,8 @@ PinholeCamera read_camera(const std::filesystem::path& file);
 // point inside the image).
 Eigen::Isometry3d rigid_transform(const Eigen::Matrix4d& m, const std::filesystem::path& file, int line,
                                   const std::string& name);
-void check_intrinsics(const PinholeCamera& camera, const std::filesystem::path& file, int line);
+// `what` ("K2", "cam1") starts each message where the file has several cameras.
+void check_intrinsics(const PinholeCamera& camera, const std::filesystem::path& file, int line, const std::string& what = {});
 ImuSensor read_imu(const std::filesystem::path& file);
 SonarRing read_sonar(const std::filesystem::path& file);
 Volume read_volume(const std::filesystem::path& file);
