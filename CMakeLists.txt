@@ -18,6 +18,9 @@ set(THINOBS_WITH_OPENCL AUTO CACHE STRING "The OpenCL backend: ON, OFF or AUTO (
 set(THINOBS_WITH_OPENMP AUTO CACHE STRING "OpenMP threads in the stages and the detector: ON, OFF or AUTO")
 set_property(CACHE THINOBS_WITH_OPENCL PROPERTY STRINGS ON OFF AUTO)
 set_property(CACHE THINOBS_WITH_OPENMP PROPERTY STRINGS ON OFF AUTO)
+set(THINOBS_WITH_ROS AUTO CACHE STRING "ROS 1 tools (thinobs bag): ON, OFF or AUTO (when Debian's ROS 1 packages are found)")
+set_property(CACHE THINOBS_WITH_ROS PROPERTY STRINGS ON OFF AUTO)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -54,6 +57,7 @@ macro(thinobs_optional name package)
 endmacro()
 thinobs_optional(OPENCL OpenCL 1.2)   # kernels/: the ICD loader (PoCL or a GPU's driver at run time)
 thinobs_optional(OPENMP OpenMP COMPONENTS CXX)
+thinobs_optional(ROS Ros1)            # tools/ros/: cmake/FindRos1.cmake
 if(NOT THINOBS_OPENMP_BUILT)
   add_compile_options(-Wno-unknown-pragmas)  # the `#pragma omp` loops run serially
 endif()
@@ -188,6 +192,11 @@ thinobs_warnings(thinobs_tools)
 add_executable(thinobs_cli tools/main.cpp tools/synth_cli.cpp tools/demo.cpp tools/live.cpp)
 set_target_properties(thinobs_cli PROPERTIES OUTPUT_NAME thinobs)
 target_link_libraries(thinobs_cli PRIVATE thinobs_tools CLI11::CLI11)
+if(THINOBS_ROS_BUILT)
+  target_sources(thinobs_cli PRIVATE tools/ros/bag.cpp)
+  target_link_libraries(thinobs_cli PRIVATE Ros1::Ros1)
+endif()
+target_compile_definitions(thinobs_cli PRIVATE THINOBS_CLI_WITH_ROS=${THINOBS_ROS_BUILT})
 thinobs_warnings(thinobs_cli)
 
 # A long run's memory, frame after frame (tools/scripts/soak.sh).

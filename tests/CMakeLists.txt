@@ -151,6 +151,14 @@ if(NOT THINOBS_SANITIZE)
     PASS_REGULAR_EXPRESSION "live alarms equal thinobs run's" ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
 endif()
 
+# thinobs bag export and import (ROS 1 builds): the sequence comes back.
+if(THINOBS_ROS_BUILT)
+  add_test(NAME bag_export_then_import_gives_the_sequence_back
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/test_bag.sh $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/test-tmp/bag)
+  set_tests_properties(bag_export_then_import_gives_the_sequence_back PROPERTIES TIMEOUT 600
+    PASS_REGULAR_EXPRESSION "bag round trip: .* same vision alarms" ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+endif()
+
 # A shared library links only what its build has in it (no libOpenCL without
 # OpenCL, no OpenMP runtime without OpenMP).
 if(BUILD_SHARED_LIBS)

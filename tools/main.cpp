@@ -18,6 +18,9 @@
 #include "tools/live.hpp"
 #include "tools/progress.hpp"
 #include "tools/run.hpp"
+#if THINOBS_CLI_WITH_ROS
+#include "tools/ros/bag.hpp"
+#endif
 #include "tools/synth_cli.hpp"
 
 namespace fs = std::filesystem;
@@ -142,6 +145,27 @@ int main(int argc, char** argv) {
   live_cmd->add_option("--fps", live.fps, "a video file's frame rate for its timestamps (default: the file's own)");
   live_cmd->add_option("--max-frames", live.max_frames, "stop after this many frames (default: when the input ends, or Ctrl-C)");
 
+#if THINOBS_CLI_WITH_ROS
+  // bag
+  auto* bag_cmd = app.add_subcommand("bag", "sequences as ROS 1 bags and back");
+  bag_cmd->require_subcommand(1);
+  auto* bag_export = bag_cmd->add_subcommand("export", "write a sequence as a bag (images, imu0, odom0, ground truth)");
+  auto* bag_import = bag_cmd->add_subcommand("import", "write a sequence (docs/DATA.md) from a bag");
+  std::string bag_in, bag_out, bag_sensors;
+  ros1::BagTopics topics;
+  bag_export->add_option("SEQ", bag_in, "sequence folder")->required();
+  bag_export->add_option("-o,--out", bag_out, "bag to write")->required();
+  bag_import->add_option("BAG", bag_in, "bag to read")->required();
+  bag_import->add_option("-o,--out", bag_out, "sequence folder to write")->required();
+  bag_import->add_option("--sensors", bag_sensors, "a EuRoC mav0/ folder whose cam0, cam1 and imu0 sensor.yaml are copied");
+  for (CLI::App* c : {bag_export, bag_import}) {
+    c->add_option("--left", topics.left, "left camera's topic")->capture_default_str();
+    c->add_option("--right", topics.right, "right camera's topic")->capture_default_str();
+    c->add_option("--imu", topics.imu, "IMU's topic")->capture_default_str();
+    c->add_option("--odom", topics.odometry, "odometry's topic")->capture_default_str();
+  }
+#endif
+
   auto* devices_cmd = app.add_subcommand("devices", "list the OpenCL devices that --device can name");
 
   auto* config_cmd = app.add_subcommand("config", "print the detector's configuration file with every default");
@@ -212,6 +236,18 @@ int main(int argc, char** argv) {
       std::cerr << "processed " << n << " frames\n";
       return 0;
     }
+#if THINOBS_CLI_WITH_ROS
+    if (*bag_export) {
+      const int n = ros1::export_bag(Sequence::open(bag_in, stderr_reporter()), bag_out, topics);
+      std::cerr << "wrote " << n << " messages to " << bag_out << "\n";
+      return 0;
+    }
+    if (*bag_import) {
+      const int n = ros1::import_bag(bag_in, bag_out, topics, bag_sensors, stderr_reporter());
+      std::cerr << "wrote a sequence of " << n << " frames to " << bag_out << "\n";
+      return 0;
+    }
+#endif
     if (*devices_cmd) {
 #if THINOBS_WITH_OPENCL
       const std::vector<std::string> devices = describe_opencl_devices();

@@ -9,6 +9,14 @@
 namespace thinobs::csv {
 namespace fs = std::filesystem;
 
+std::string Writer::fields(const Eigen::Vector3d& v) { return "," + number(v.x()) + "," + number(v.y()) + "," + number(v.z()); }
+
+std::string Writer::fields(const Eigen::Isometry3d& T) {
+  const Eigen::Quaterniond q(T.linear());
+  return fields(Eigen::Vector3d(T.translation())) + "," + number(q.w()) + "," + number(q.x()) + "," + number(q.y()) + "," +
+         number(q.z());
+}
+
 namespace {
 
 std::string trim(const std::string& s) {

@@ -32,11 +32,21 @@ class Writer {
   Writer(const std::filesystem::path& file, const std::string& header);
   Writer& operator<<(const std::string& row);
   static std::string number(double v);  // shortest round-trip form, "nan" for NaN
+  // A row's fields after its timestamp, each number in that form:
+  // ",x,y,z" and ",p_x,p_y,p_z,q_w,q_x,q_y,q_z".
+  static std::string fields(const Eigen::Vector3d& v);
+  static std::string fields(const Eigen::Isometry3d& T);
 
  private:
   std::filesystem::path file_;
   std::ofstream out_;
 };
+
+// The headers of imu0/ and odom0/data.csv as EuRoC and DATA.md write them.
+inline const char* const kImuHeader =
+    "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],"
+    "a_RS_S_z [m s^-2]";
+inline const char* const kPoseHeader = "#timestamp [ns],p_x [m],p_y [m],p_z [m],q_w,q_x,q_y,q_z";
 
 // Readers for the contract's CSVs. A row that cannot be used (wrong column
 // count, not a number, a NaN measurement, a negative range, a timestamp not

@@ -20,6 +20,8 @@ packages=(
   pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
   libeigen3-dev libopencv-dev libxsimd-dev libgtest-dev libbenchmark-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libzip-dev
+  # ROS 1 from Debian's own archive, for `thinobs bag` (cmake/FindRos1.cmake)
+  libroscpp-dev librosbag-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
 )
 # The sanitizer build and the fuzz targets (test only): clang, its sanitizer
 # and libFuzzer runtimes, its OpenMP.
@@ -50,9 +52,10 @@ case "$what" in
       -DTHINOBS_WITH_OPENMP=OFF -DTHINOBS_BUILD_BENCH=OFF -DTHINOBS_TEST_SEQUENCES="$(cd "$build" && pwd)/test-tmp/sequences"
     cmake --build "$lean" -j "$(nproc)"
     ctest --test-dir "$lean" -j "$(nproc)" --output-on-failure
+    # Without `thinobs bag`: ROS's own libraries are not built with the sanitizers.
     sanitize=${SANITIZE_BUILD_DIR:-build-sanitize}
     CC=clang-14 CXX=clang++-14 cmake -S . -B "$sanitize" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-      -DTHINOBS_SANITIZE=ON -DTHINOBS_FUZZ=ON -DTHINOBS_BUILD_BENCH=OFF -DTHINOBS_TEST_SEQUENCES="$(cd "$build" && pwd)/test-tmp/sequences"
+      -DTHINOBS_SANITIZE=ON -DTHINOBS_FUZZ=ON -DTHINOBS_BUILD_BENCH=OFF -DTHINOBS_WITH_ROS=OFF -DTHINOBS_TEST_SEQUENCES="$(cd "$build" && pwd)/test-tmp/sequences"
     cmake --build "$sanitize" -j "$(nproc)"
     ctest --test-dir "$sanitize" -j "$(nproc)" --output-on-failure
     ;;

@@ -18,18 +18,6 @@ namespace {
 constexpr Timestamp kStartTime = 1'000'000'000'000'000'000;  // ns of trajectory time 0
 constexpr double kFrameRate = 20.0;
 
-std::string pose_row(const Eigen::Isometry3d& T) {
-  const Eigen::Quaterniond q(T.linear());
-  const Vector3d p = T.translation();
-  std::string s;
-  for (double v : {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()}) s += "," + csv::Writer::number(v);
-  return s;
-}
-
-std::string vec_row(const Vector3d& v) {
-  return "," + csv::Writer::number(v.x()) + "," + csv::Writer::number(v.y()) + "," + csv::Writer::number(v.z());
-}
-
 // Points along every thin obstacle's centre line, 5 mm apart, in the world frame.
 std::vector<Vector3d> thin_points(const Scene& scene) {
   std::vector<Vector3d> pts;
@@ -110,11 +98,9 @@ int write_sequence(const SynthOptions& opt, const fs::path& out, const Progress&
   yaml::write_imu(mav / "imu0" / "sensor.yaml", imu_noise.sensor);
   std::vector<GroundTruthState> truth;
   {
-    csv::Writer imu(mav / "imu0" / "data.csv",
-                    "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],"
-                    "a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]");
+    csv::Writer imu(mav / "imu0" / "data.csv", csv::kImuHeader);
     for (const auto& s : simulate_imu(path, imu_noise, t_end, kStartTime, opt.seed * 31 + 1, &truth))
-      imu << std::to_string(s.t) + vec_row(s.gyro) + vec_row(s.accel);
+      imu << std::to_string(s.t) + csv::Writer::fields(s.gyro) + csv::Writer::fields(s.accel);
   }
   {
     csv::Writer gt(mav / "state_groundtruth_estimate0" / "data.csv",
@@ -122,13 +108,13 @@ int write_sequence(const SynthOptions& opt, const fs::path& out, const Progress&
                    "v_RS_R_x [m s^-1],v_RS_R_y [m s^-1],v_RS_R_z [m s^-1],b_w_RS_S_x [rad s^-1],b_w_RS_S_y [rad s^-1],"
                    "b_w_RS_S_z [rad s^-1],b_a_RS_S_x [m s^-2],b_a_RS_S_y [m s^-2],b_a_RS_S_z [m s^-2]");
     for (const auto& s : truth)
-      gt << std::to_string(s.t) + pose_row(s.T_world_body) + vec_row(s.velocity) + vec_row(s.gyro_bias) +
-                vec_row(s.accel_bias);
+      gt << std::to_string(s.t) + csv::Writer::fields(s.T_world_body) + csv::Writer::fields(s.velocity) + csv::Writer::fields(s.gyro_bias) +
+                csv::Writer::fields(s.accel_bias);
   }
   {
-    csv::Writer odom(mav / "odom0" / "data.csv", "#timestamp [ns],p_x [m],p_y [m],p_z [m],q_w,q_x,q_y,q_z");
+    csv::Writer odom(mav / "odom0" / "data.csv", csv::kPoseHeader);
     for (const auto& p : simulate_odometry(path, 50.0, t_end, kStartTime, opt.seed * 31 + 2))
-      odom << std::to_string(p.t) + pose_row(p.T);
+      odom << std::to_string(p.t) + csv::Writer::fields(p.T);
   }
   {
     const SonarRing ring = default_sonar_ring();
