@@ -108,9 +108,11 @@ int import_bag(const fs::path& file, const fs::path& out, const BagTopics& topic
   std::unique_ptr<csv::Writer> imu, odometry;
   std::map<std::string, int> images;
   const auto camera = [&](const std::string& name, const sensor_msgs::Image& m) {
-    if (m.encoding != "mono8" && m.encoding != "8UC1")
-      throw InputError::at(file, 0, name + " image at " + std::to_string(m.header.stamp.toNSec()) + ": encoding " + m.encoding +
-                                        " (mono8 expected)");
+    const std::string what = name + " image at " + std::to_string(m.header.stamp.toNSec());
+    if (m.encoding != "mono8" && m.encoding != "8UC1") throw InputError::at(file, 0, what + ": encoding " + m.encoding + " (mono8 expected)");
+    if (m.width == 0 || m.height == 0 || m.step < m.width || m.data.size() < std::size_t{m.step} * m.height)
+      throw InputError::at(file, 0, what + ": " + std::to_string(m.data.size()) + " bytes for " + std::to_string(m.width) + "x" +
+                                        std::to_string(m.height) + " (step " + std::to_string(m.step) + ")");
     if (!lists.count(name)) {
       fs::create_directories(mav / name / "data");
       lists[name] = std::make_unique<csv::Writer>(mav / name / "data.csv", "#timestamp [ns],filename");
