@@ -131,32 +131,30 @@ if(THINOBS_SIMD_TARGETS)
   add_test(NAME simd_isolation_program COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simd_isolation.sh $<TARGET_FILE:thinobs_cli>)
 endif()
 
-# The installed package: examples/minimal against it, alarms equal to thinobs run's.
-if(NOT THINOBS_SANITIZE)
-  add_test(NAME install_and_link_the_package
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
-            ${CMAKE_BINARY_DIR}/test-tmp/install $<BOOL:${BUILD_SHARED_LIBS}>)
-  set_tests_properties(install_and_link_the_package PROPERTIES TIMEOUT 900
-    PASS_REGULAR_EXPRESSION "alarms equal thinobs run's" ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
-endif()
+# A shell script of tests/ that drives the programs end to end: it passes
+# when its output says so (`pass`, a regular expression).
+function(thinobs_script_test name script pass timeout)
+  add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} PASS_REGULAR_EXPRESSION "${pass}"
+                       ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+endfunction()
 
+# The installed package: examples/minimal against it, alarms equal to thinobs run's.
 # thinobs live on video files of a generated sequence: the alarms of thinobs
-# run. Not under the sanitizers: four whole runs of the program there take
-# over ten minutes, and the detector they run is under the sanitizers in the
-# suite already.
+# run. Neither under the sanitizers: the install builds a second project, and
+# live's four whole runs of the program take over ten minutes there (the
+# detector they run is under the sanitizers in the suite already).
 if(NOT THINOBS_SANITIZE)
-  add_test(NAME live_video_gives_the_runs_alarms
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/test_live.sh $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/test-tmp/live)
-  set_tests_properties(live_video_gives_the_runs_alarms PROPERTIES TIMEOUT 600
-    PASS_REGULAR_EXPRESSION "live alarms equal thinobs run's" ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+  thinobs_script_test(install_and_link_the_package install/test_install.sh "alarms equal thinobs run's" 900
+                      ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-tmp/install $<BOOL:${BUILD_SHARED_LIBS}>)
+  thinobs_script_test(live_video_gives_the_runs_alarms live/test_live.sh "live alarms equal thinobs run's" 600
+                      $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/test-tmp/live)
 endif()
 
 # thinobs bag export and import (ROS 1 builds): the sequence comes back.
 if(THINOBS_ROS_BUILT)
-  add_test(NAME bag_export_then_import_gives_the_sequence_back
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/test_bag.sh $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/test-tmp/bag)
-  set_tests_properties(bag_export_then_import_gives_the_sequence_back PROPERTIES TIMEOUT 600
-    PASS_REGULAR_EXPRESSION "bag round trip: .* same vision alarms" ENVIRONMENT "POCL_CACHE_DIR=${CMAKE_BINARY_DIR}/pocl-cache")
+  thinobs_script_test(bag_export_then_import_gives_the_sequence_back ros/test_bag.sh
+                      "bag round trip: .* same vision alarms" 600 $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/test-tmp/bag)
 endif()
 
 # A shared library links only what its build has in it (no libOpenCL without

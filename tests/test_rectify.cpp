@@ -201,7 +201,6 @@ TEST(Calibration, AnEquidistantPairIsReadAndRectified) {
   const cv::Vec3d tvec(T_right_left.translation().x(), T_right_left.translation().y(), T_right_left.translation().z());
   const auto K = [](const PinholeCamera& p) { return cv::Matx33d(p.fu, 0, p.cu, 0, p.fv, p.cv, 0, 0, 1); };
   const auto D = [](const PinholeCamera& p) { return cv::Vec4d(p.distortion[0], p.distortion[1], p.distortion[2], p.distortion[3]); };
-  int seen = 0;
   for (const double z : {1.5, 3.0})
     for (const double x : {-0.6, 0.0, 0.6})
       for (const double y : {-0.4, 0.3}) {
@@ -215,12 +214,9 @@ TEST(Calibration, AnEquidistantPairIsReadAndRectified) {
         const cv::Point2d l = centroid(rect.left(left)), r = centroid(rect.right(right));
         EXPECT_LT(std::abs(l.y - r.y), 0.3) << "point " << x << "," << y << "," << z;
         EXPECT_NEAR(l.x - r.x, g.baseline * g.fx / z, 0.05 * g.baseline * g.fx / z) << "point " << x << "," << y << "," << z;
-        ++seen;
       }
-  EXPECT_EQ(seen, 12);
   // The same model in a sequence's sensor.yaml is read too.
-  PinholeCamera written = c.left;
-  yaml::write_camera(file.parent_path() / "sensor.yaml", written, "fisheye");
+  yaml::write_camera(file.parent_path() / "sensor.yaml", c.left, "fisheye");
   EXPECT_EQ(yaml::read_camera(file.parent_path() / "sensor.yaml").distortion_model, DistortionModel::equidistant);
 }
 

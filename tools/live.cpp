@@ -68,7 +68,7 @@ int run_live(const LiveOptions& o, const Reporter& report) {
 
   StreamingDetector detector(o.config, g, std::nullopt, Eigen::Isometry3d::Identity(), report);
   std::optional<ResultsWriter> writer;
-  OutputChoice choice = OutputChoice::parse("obstacle,edges", OutputChoice::Dense::none);
+  const OutputChoice choice = OutputChoice::parse("obstacle,edges", OutputChoice::Dense::none);
   if (!o.out.empty()) writer.emplace(o.out, choice, cv::Size(g.width, g.height));
   bool display = o.display;
   if (display && !std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
@@ -114,8 +114,8 @@ int run_live(const LiveOptions& o, const Reporter& report) {
     if (writer || display) {
       FrameProducts products;
       products.obstacle = obstacle_mask(r, g);
-      dense_maps(r, g, static_cast<float>(o.config.output_sigma_px), products.disparity, products.sigma);
       if (display) {
+        dense_maps(r, g, static_cast<float>(o.config.output_sigma_px), products.disparity, products.sigma);
         OverlayLegend legend;
         legend.disparity_per_inverse_depth = g.disparity_scale();
         legend.max_disparity = g.disparity_scale() / o.config.volume.z_min;

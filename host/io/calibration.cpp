@@ -76,13 +76,7 @@ struct Kalibr {
     return c;
   }
 
-  StereoCalibration read() const {
-    YAML::Node root;
-    try {
-      root = YAML::LoadFile(file.string());
-    } catch (const YAML::Exception& e) {
-      throw InputError::at(file, e.mark.line + 1, e.msg);
-    }
+  StereoCalibration read(const YAML::Node& root) const {
     StereoCalibration cal;
     const YAML::Node cam0 = root["cam0"], cam1 = root["cam1"];
     cal.left = camera(cam0, "cam0");
@@ -196,7 +190,7 @@ StereoCalibration read_calibration(const fs::path& file) {
   if (first.rfind("%YAML:1", 0) == 0 || first.rfind("%YAML 1", 0) == 0) return OpenCvStereo{file}.read();
   try {
     const YAML::Node root = YAML::LoadFile(file.string());
-    if (root.IsMap() && root["cam0"]) return Kalibr{file}.read();
+    if (root.IsMap() && root["cam0"]) return Kalibr{file}.read(root);
     if (root.IsMap() && root["K1"]) return OpenCvStereo{file}.read();
   } catch (const YAML::Exception& e) {
     throw InputError::at(file, e.mark.line + 1, "unexpected YAML structure (" + e.msg + ")");

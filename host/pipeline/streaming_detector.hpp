@@ -33,7 +33,7 @@ class StreamingDetector {
 
   // right: empty in mono mode. `out`'s buffers are reused (Detector::process).
   void process(Timestamp t, const cv::Mat1b& left, const cv::Mat1b& right, FrameResult& out);
-  // The prior the last frame was given (nullopt for the first, or after a frozen stretch's start).
+  // The prior the last frame was given (nullopt for the first frame).
   const std::optional<MotionPrior>& last_prior() const { return input_.prior; }
 
   const Detector& detector() const { return detector_; }
