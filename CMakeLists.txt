@@ -192,12 +192,32 @@ thinobs_warnings(thinobs_tools)
 add_executable(thinobs_cli tools/main.cpp tools/synth_cli.cpp tools/demo.cpp tools/live.cpp)
 set_target_properties(thinobs_cli PROPERTIES OUTPUT_NAME thinobs)
 target_link_libraries(thinobs_cli PRIVATE thinobs_tools CLI11::CLI11)
-if(THINOBS_ROS_BUILT)
-  target_sources(thinobs_cli PRIVATE tools/ros/bag.cpp)
-  target_link_libraries(thinobs_cli PRIVATE Ros1::Ros1)
-endif()
 target_compile_definitions(thinobs_cli PRIVATE THINOBS_CLI_WITH_ROS=${THINOBS_ROS_BUILT})
 thinobs_warnings(thinobs_cli)
+
+# ROS 1 (tools/ros/): `thinobs bag` and the node thinobs_ros, with its launch files.
+if(THINOBS_ROS_BUILT)
+  add_library(thinobs_ros1 STATIC tools/ros/messages.cpp tools/ros/bag.cpp)
+  target_link_libraries(thinobs_ros1 PUBLIC thinobs_tools Ros1::Ros1)
+  thinobs_warnings(thinobs_ros1)
+  target_link_libraries(thinobs_cli PRIVATE thinobs_ros1)
+  add_executable(thinobs_ros tools/ros/node.cpp)
+  target_link_libraries(thinobs_ros PRIVATE thinobs_ros1)
+  thinobs_warnings(thinobs_ros)
+  set_target_properties(thinobs_ros PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+  # A ROS package for roslaunch: package.xml, launch/ and a link to the node,
+  # in the build tree (build/ros/thinobs, for the tests) and installed (share/thinobs).
+  set(ros_package ${PROJECT_BINARY_DIR}/ros/thinobs)
+  configure_file(cmake/package.xml.in ${ros_package}/package.xml @ONLY)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/launch ${ros_package}/launch SYMBOLIC)
+  add_custom_command(TARGET thinobs_ros POST_BUILD
+                     COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:thinobs_ros> ${ros_package}/thinobs_ros)
+  install(TARGETS thinobs_ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(FILES ${ros_package}/package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/thinobs)
+  install(DIRECTORY launch DESTINATION ${CMAKE_INSTALL_DATADIR}/thinobs)
+  install(CODE "file(CREATE_LINK ../../${CMAKE_INSTALL_BINDIR}/thinobs_ros
+    \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/thinobs/thinobs_ros\" SYMBOLIC)")
+endif()
 
 # A long run's memory, frame after frame (tools/scripts/soak.sh).
 add_executable(thinobs_soak tools/soak.cpp)

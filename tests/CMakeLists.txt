@@ -36,6 +36,10 @@ if(THINOBS_OPENCL_BUILT)
   target_sources(thinobs_tests PRIVATE test_opencl.cpp)
 endif()
 target_link_libraries(thinobs_tests PRIVATE thinobs_tools GTest::gtest_main)
+if(THINOBS_ROS_BUILT)
+  target_sources(thinobs_tests PRIVATE test_ros_messages.cpp)
+  target_link_libraries(thinobs_tests PRIVATE thinobs_ros1)
+endif()
 if(THINOBS_OPENMP_BUILT)
   target_link_libraries(thinobs_tests PRIVATE OpenMP::OpenMP_CXX)  # the tests that vary the thread count
 endif()
@@ -151,10 +155,17 @@ if(NOT THINOBS_SANITIZE)
                       $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/test-tmp/live)
 endif()
 
-# thinobs bag export and import (ROS 1 builds): the sequence comes back.
+# ROS 1 builds: thinobs bag export and import give the sequence back; the
+# node on a bag played at its rate gives thinobs run's alarms, dropping no
+# frame (alone: a frame's time is what it measures).
 if(THINOBS_ROS_BUILT)
   thinobs_script_test(bag_export_then_import_gives_the_sequence_back ros/test_bag.sh
-                      "bag round trip: .* same vision alarms" 600 $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/test-tmp/bag)
+                      "bag round trip: .* same vision alarms; the EuRoC excerpt's bag .* runs as the excerpt" 600
+                      $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/test-tmp/bag ${CMAKE_CURRENT_SOURCE_DIR}/data/euroc-v1-01-excerpt)
+  thinobs_script_test(ros_node_on_a_played_bag_gives_the_runs_alarms ros/test_node.sh
+                      "thinobs_ros: every frame at the bag's rate, 0 dropped" 300
+                      $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/ros ${CMAKE_BINARY_DIR}/test-tmp/ros-node)
+  set_tests_properties(ros_node_on_a_played_bag_gives_the_runs_alarms PROPERTIES RUN_SERIAL TRUE)
 endif()
 
 # A shared library links only what its build has in it (no libOpenCL without

@@ -58,34 +58,6 @@ nlohmann::json configuration_json(const DetectorConfig& config) {
   return convert(YAML::Load(config_yaml(config)));
 }
 
-// The edges of dense_maps as points of the left camera frame, at their
-// subpixel positions; coloured by depth up to far_m (near red, far blue, as
-// the overlay), obstacles magenta.
-std::vector<CloudPoint> camera_cloud(const FrameResult& r, const RectifiedGeometry& g, float max_sigma_px, double far_m) {
-  const double bf = g.disparity_scale();
-  std::vector<CloudPoint> points;
-  std::vector<uchar> nearness;
-  for (const DetectedEdge& e : r.edges) {
-    if (!(e.rho > 0) || e.sigma * bf > max_sigma_px) continue;
-    const double z = 1 / e.rho;
-    const Eigen::Vector3d p = g.back_project(e.sx, e.sy, z);
-    CloudPoint c;
-    c.x = static_cast<float>(p.x()), c.y = static_cast<float>(p.y()), c.z = static_cast<float>(p.z());
-    c.sigma = static_cast<float>(e.sigma * z * z);  // d(1/rho) = sigma / rho^2
-    c.obstacle = e.obstacle;
-    points.push_back(c);
-    nearness.push_back(cv::saturate_cast<uchar>(255.0 * (1 - std::min(z, far_m) / far_m)));
-  }
-  if (points.empty()) return points;
-  cv::Mat colours;
-  cv::applyColorMap(cv::Mat(nearness).reshape(1, 1), colours, cv::COLORMAP_JET);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const cv::Vec3b bgr = points[i].obstacle ? cv::Vec3b(255, 0, 255) : colours.at<cv::Vec3b>(0, static_cast<int>(i));
-    points[i].blue = bgr[0], points[i].green = bgr[1], points[i].red = bgr[2];
-  }
-  return points;
-}
-
 std::vector<CloudPoint> transformed(std::vector<CloudPoint> points, const Eigen::Isometry3d& T) {
   for (CloudPoint& c : points) {
     const Eigen::Vector3d p = T * Eigen::Vector3d(c.x, c.y, c.z);

@@ -34,6 +34,7 @@ class Sequence {
   const RectifiedGeometry& geometry() const { return rectifier_->geometry(); }
   const Rectifier& rectifier() const { return *rectifier_; }
   const PinholeCamera& left_camera() const { return left_camera_; }
+  const std::optional<PinholeCamera>& right_camera() const { return right_camera_; }
 
   std::size_t frame_count() const { return frames_.size(); }
   // Rows of cam0/data.csv that gave no frame (a bad row, no cam1 partner): reported when opened.

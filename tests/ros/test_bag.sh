@@ -2,9 +2,11 @@
 # thinobs bag export, then import: the images come back pixel for pixel, the
 # IMU rows exactly, the odometry to its printed precision, and thinobs run on
 # the imported sequence raises the vision alarms of the original.
-# Usage: test_bag.sh THINOBS WORK_DIR
+# Then a bag with EuRoC's topic names made from the EuRoC excerpt imports
+# with the excerpt's sensor.yaml files and runs as the excerpt does.
+# Usage: test_bag.sh THINOBS WORK_DIR EUROC_EXCERPT
 set -euo pipefail
-thinobs=$1 work=$2
+thinobs=$1 work=$2 euroc=$3
 rm -rf "$work"
 mkdir -p "$work"
 "$thinobs" synth --scene cable --seed 3 --frames 30 -o "$work/seq" > /dev/null 2>&1
@@ -27,4 +29,13 @@ paste -d, <(tail -n +2 "$work/seq/mav0/odom0/data.csv") <(tail -n +2 "$work/back
 "$thinobs" run "$work/seq" -o "$work/run" --outputs "" 2> /dev/null
 "$thinobs" run "$work/back" -o "$work/run_back" --outputs "" 2> /dev/null
 diff <(cut -d, -f2,6 "$work/run/frames.csv") <(cut -d, -f2,6 "$work/run_back/frames.csv")
-echo "bag round trip: $(tail -n +2 "$work/seq/mav0/cam0/data.csv" | wc -l) frames, images, imu and odometry back, same vision alarms"
+
+"$thinobs" bag export "$euroc" -o "$work/euroc.bag" > /dev/null
+"$thinobs" bag import "$work/euroc.bag" -o "$work/euroc" --sensors "$euroc/mav0" 2> "$work/euroc-import.log"
+"$thinobs" run "$euroc" -o "$work/run_euroc" --outputs "" 2> /dev/null
+"$thinobs" run "$work/euroc" -o "$work/run_euroc_back" --outputs "" 2> /dev/null
+diff <(cut -d, -f1-6 "$work/run_euroc/frames.csv") <(cut -d, -f1-6 "$work/run_euroc_back/frames.csv")
+euroc_frames=$(tail -n +2 "$work/run_euroc_back/frames.csv" | wc -l)
+[ "$euroc_frames" -gt 0 ]
+echo "bag round trip: $(tail -n +2 "$work/seq/mav0/cam0/data.csv" | wc -l) frames, images, imu and odometry back, same vision alarms;" \
+     "the EuRoC excerpt's bag ($euroc_frames frames on /cam0/image_raw, /cam1/image_raw, /imu0) runs as the excerpt"

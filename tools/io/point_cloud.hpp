@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <vector>
 
+#include "host/pipeline/detector.hpp"
+
 namespace thinobs {
 
 struct CloudPoint {
@@ -13,6 +15,15 @@ struct CloudPoint {
   std::uint8_t red = 0, green = 0, blue = 0;
   bool obstacle = false;
 };
+
+// Edge e (rho > 0) at its subpixel position in the left camera frame, its
+// depth's sigma; uncoloured.
+CloudPoint edge_point(const DetectedEdge& e, const RectifiedGeometry& g);
+
+// The edges of dense_maps (their disparity sigma at most max_sigma_px) as
+// points of the left camera frame; coloured by depth up to far_m (near red,
+// far blue, as the overlay), obstacles magenta.
+std::vector<CloudPoint> camera_cloud(const FrameResult& r, const RectifiedGeometry& g, float max_sigma_px, double far_m);
 
 // Vertices x y z (float), sigma (float), red green blue and obstacle (uchar).
 // Written atomically (a temporary file renamed). Throws InputError naming the file.

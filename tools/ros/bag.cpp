@@ -4,44 +4,46 @@
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
-#include <sensor_msgs/Image.h>
-#include <sensor_msgs/Imu.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 
 #include "host/io/csv.hpp"
 #include "host/report.hpp"
+#include "tools/ros/messages.hpp"
 
 namespace thinobs::ros1 {
 namespace fs = std::filesystem;
 
 namespace {
 
-ros::Time stamp(Timestamp t) {
-  ros::Time s;
-  s.fromNSec(static_cast<std::uint64_t>(t));
-  return s;
-}
-
-sensor_msgs::Image image_message(const fs::path& file, Timestamp t, const std::string& frame) {
+sensor_msgs::Image image_file_message(const fs::path& file, Timestamp t, const std::string& frame) {
   const cv::Mat grey = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
   if (grey.empty()) throw InputError::at(file, 0, "cannot be read");
-  sensor_msgs::Image m;
-  m.header.stamp = stamp(t);
-  m.header.frame_id = frame;
-  m.height = static_cast<std::uint32_t>(grey.rows), m.width = static_cast<std::uint32_t>(grey.cols);
-  m.encoding = "mono8";
-  m.step = m.width;
-  m.data.resize(m.step * m.height);
-  for (int y = 0; y < grey.rows; ++y) std::copy(grey.ptr(y), grey.ptr(y) + grey.cols, m.data.begin() + y * m.step);
-  return m;
+  return image_message(grey, t, frame);
 }
 
-void set_pose(geometry_msgs::Pose& out, const Eigen::Isometry3d& T) {
-  const Eigen::Quaterniond q(T.linear());
-  out.position.x = T.translation().x(), out.position.y = T.translation().y(), out.position.z = T.translation().z();
-  out.orientation.w = q.w(), out.orientation.x = q.x(), out.orientation.y = q.y(), out.orientation.z = q.z();
+// The sensors' mountings on the body, latched as tf_static is.
+void write_mountings(rosbag::Bag& bag, const Sequence& seq, const BagTopics& topics, const BagFrames& frames, Timestamp t0) {
+  tf2_msgs::TFMessage tf;
+  tf.transforms.push_back(transform_message(seq.left_camera().T_BS, frames.body, frames.left, t0));
+  if (seq.stereo()) tf.transforms.push_back(transform_message(seq.right_camera()->T_BS, frames.body, frames.right, t0));
+  if (seq.imu_sensor()) tf.transforms.push_back(transform_message(seq.imu_sensor()->T_BS, frames.body, frames.imu, t0));
+  if (seq.sonar_ring()) {
+    const std::vector<Eigen::Isometry3d> poses = sonar_poses(*seq.sonar_ring());
+    for (std::size_t i = 0; i < poses.size(); ++i)
+      tf.transforms.push_back(transform_message(poses[i], frames.body, frames.sonar(static_cast<int>(i)), t0));
+  }
+  // A connection header given to Bag::write replaces rosbag's own: the type's fields go in too.
+  using Traits = ros::message_traits::DataType<tf2_msgs::TFMessage>;
+  auto header = boost::make_shared<ros::M_string>();
+  (*header)["type"] = Traits::value();
+  (*header)["md5sum"] = ros::message_traits::MD5Sum<tf2_msgs::TFMessage>::value();
+  (*header)["message_definition"] = ros::message_traits::Definition<tf2_msgs::TFMessage>::value();
+  (*header)["callerid"] = "/thinobs_bag_export";
+  (*header)["latching"] = "1";
+  bag.write(topics.tf_static, stamp(t0), tf, header);
 }
 
 }  // namespace
@@ -55,38 +57,41 @@ int export_bag(const Sequence& seq, const fs::path& file, const BagTopics& topic
   }
   int written = 0;
   const fs::path mav = seq.dir() / "mav0";
+  const BagFrames frames;
+  // The mountings first, at the earliest time of any stream: a player sends them before anything else.
+  Timestamp t0 = seq.timestamp(0);
+  if (!seq.imu().empty()) t0 = std::min(t0, seq.imu().front().t);
+  if (!seq.odometry().empty()) t0 = std::min(t0, seq.odometry().front().t);
+  if (!seq.sonar().empty()) t0 = std::min(t0, seq.sonar().front().t);
+  write_mountings(bag, seq, topics, frames, t0);
+  ++written;
   for (const auto& e : csv::read_image_list(mav / "cam0" / "data.csv", {})) {
-    bag.write(topics.left, stamp(e.t), image_message(mav / "cam0" / "data" / e.filename, e.t, "cam0"));
+    bag.write(topics.left, stamp(e.t), image_file_message(mav / "cam0" / "data" / e.filename, e.t, frames.left));
     ++written;
   }
   if (seq.stereo())
     for (const auto& e : csv::read_image_list(mav / "cam1" / "data.csv", {})) {
-      bag.write(topics.right, stamp(e.t), image_message(mav / "cam1" / "data" / e.filename, e.t, "cam1"));
+      bag.write(topics.right, stamp(e.t), image_file_message(mav / "cam1" / "data" / e.filename, e.t, frames.right));
       ++written;
     }
   for (const ImuSample& s : seq.imu()) {
-    sensor_msgs::Imu m;
-    m.header.stamp = stamp(s.t);
-    m.header.frame_id = "imu0";
-    m.orientation_covariance[0] = -1;  // REP 145: no orientation
-    m.angular_velocity.x = s.gyro.x(), m.angular_velocity.y = s.gyro.y(), m.angular_velocity.z = s.gyro.z();
-    m.linear_acceleration.x = s.accel.x(), m.linear_acceleration.y = s.accel.y(), m.linear_acceleration.z = s.accel.z();
-    bag.write(topics.imu, m.header.stamp, m);
+    bag.write(topics.imu, stamp(s.t), imu_message(s, frames.imu));
     ++written;
   }
   for (const PoseSample& p : seq.odometry()) {
-    nav_msgs::Odometry m;
-    m.header.stamp = stamp(p.t);
-    m.header.frame_id = "odom";
-    m.child_frame_id = "body";
-    set_pose(m.pose.pose, p.T);
-    bag.write(topics.odometry, m.header.stamp, m);
+    bag.write(topics.odometry, stamp(p.t), odometry_message(p, frames.odometry, frames.body));
     ++written;
   }
+  if (seq.sonar_ring())
+    for (const SonarReading& r : seq.sonar())
+      for (int i = 0; i < seq.sonar_ring()->count(); ++i) {
+        bag.write(topics.sonar, stamp(r.t), range_message(*seq.sonar_ring(), r, i, frames.sonar(i)));
+        ++written;
+      }
   for (const GroundTruthState& g : seq.ground_truth()) {
     geometry_msgs::PoseStamped m;
     m.header.stamp = stamp(g.t);
-    m.header.frame_id = "world";
+    m.header.frame_id = frames.world;
     set_pose(m.pose, g.T_world_body);
     bag.write(topics.ground_truth, m.header.stamp, m);
     ++written;
@@ -108,16 +113,11 @@ int import_bag(const fs::path& file, const fs::path& out, const BagTopics& topic
   std::unique_ptr<csv::Writer> imu, odometry;
   std::map<std::string, int> images;
   const auto camera = [&](const std::string& name, const sensor_msgs::Image& m) {
-    const std::string what = name + " image at " + std::to_string(m.header.stamp.toNSec());
-    if (m.encoding != "mono8" && m.encoding != "8UC1") throw InputError::at(file, 0, what + ": encoding " + m.encoding + " (mono8 expected)");
-    if (m.width == 0 || m.height == 0 || m.step < m.width || m.data.size() < std::size_t{m.step} * m.height)
-      throw InputError::at(file, 0, what + ": " + std::to_string(m.data.size()) + " bytes for " + std::to_string(m.width) + "x" +
-                                        std::to_string(m.height) + " (step " + std::to_string(m.step) + ")");
+    const cv::Mat1b grey = grey_image(m, file.string() + ": " + name + " image at " + std::to_string(m.header.stamp.toNSec()));
     if (!lists.count(name)) {
       fs::create_directories(mav / name / "data");
       lists[name] = std::make_unique<csv::Writer>(mav / name / "data.csv", "#timestamp [ns],filename");
     }
-    const cv::Mat grey(static_cast<int>(m.height), static_cast<int>(m.width), CV_8U, const_cast<std::uint8_t*>(m.data.data()), m.step);
     const std::string t = std::to_string(m.header.stamp.toNSec());
     if (!cv::imwrite((mav / name / "data" / (t + ".png")).string(), grey))
       throw InputError::at(mav / name / "data" / (t + ".png"), 0, "cannot write");
@@ -134,9 +134,8 @@ int import_bag(const fs::path& file, const fs::path& out, const BagTopics& topic
           fs::create_directories(mav / "imu0");
           imu = std::make_unique<csv::Writer>(mav / "imu0" / "data.csv", csv::kImuHeader);
         }
-        const Eigen::Vector3d w(s->angular_velocity.x, s->angular_velocity.y, s->angular_velocity.z);
-        const Eigen::Vector3d a(s->linear_acceleration.x, s->linear_acceleration.y, s->linear_acceleration.z);
-        *imu << std::to_string(s->header.stamp.toNSec()) + csv::Writer::fields(w) + csv::Writer::fields(a);
+        const ImuSample sample = imu_sample(*s);
+        *imu << std::to_string(sample.t) + csv::Writer::fields(sample.gyro) + csv::Writer::fields(sample.accel);
       }
     } else if (topic == topics.odometry) {
       if (const auto o = m.instantiate<nav_msgs::Odometry>()) {

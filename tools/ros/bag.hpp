@@ -1,9 +1,10 @@
 #pragma once
 // Sequences as ROS 1 bags and back (`thinobs bag export|import`): the
 // cameras as sensor_msgs/Image (mono8, the stored images unrectified), imu0
-// as sensor_msgs/Imu, odom0 as nav_msgs/Odometry, the ground truth as
-// geometry_msgs/PoseStamped on its own topic. Built when ROS is found
-// (THINOBS_WITH_ROS).
+// as sensor_msgs/Imu, odom0 as nav_msgs/Odometry, each sonar's reading as a
+// sensor_msgs/Range, the sensors' mountings on /tf_static, the ground truth
+// as geometry_msgs/PoseStamped on its own topic. Built when ROS is found
+// (THINOBS_WITH_ROS). The node (tools/ros/node.hpp) takes these topics.
 #include <filesystem>
 #include <string>
 
@@ -13,7 +14,14 @@ namespace thinobs::ros1 {
 
 struct BagTopics {
   std::string left = "/cam0/image_raw", right = "/cam1/image_raw", imu = "/imu0", odometry = "/odom0";
+  std::string sonar = "/sonar0", tf_static = "/tf_static";
   std::string ground_truth = "/thinobs/ground_truth";
+};
+
+// The frames the exported messages are stamped in.
+struct BagFrames {
+  std::string body = "body", left = "cam0", right = "cam1", imu = "imu0", odometry = "odom", world = "world";
+  std::string sonar(int i) const { return "sonar0_" + std::to_string(i); }
 };
 
 // Returns the number of messages written.

@@ -20,8 +20,11 @@ packages=(
   pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
   libeigen3-dev libopencv-dev libxsimd-dev libgtest-dev libbenchmark-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libzip-dev
-  # ROS 1 from Debian's own archive, for `thinobs bag` (cmake/FindRos1.cmake)
-  libroscpp-dev librosbag-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+  # ROS 1 from Debian's own archive, for `thinobs bag` and the node thinobs_ros (cmake/FindRos1.cmake)
+  libroscpp-dev librosbag-dev libmessage-filters-dev libimage-transport-dev libtf2-ros-dev
+  libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libstd-msgs-dev libtf2-msgs-dev libdiagnostic-msgs-dev
+  # roscore, roslaunch and rosbag play/record: to run the node (and its test)
+  python3-roslaunch python3-rosbag
 )
 # The sanitizer build and the fuzz targets (test only): clang, its sanitizer
 # and libFuzzer runtimes, its OpenMP.
