@@ -1,7 +1,7 @@
 <!-- thinobs_ros, the thin-obstacle detector, on a stereo camera (docs/ROS.md).
-     roslaunch thinobs thinobs.launch calibration:=CAMCHAIN.yaml [config:=thinobs.yaml] [left:=... right:=...] -->
+     roslaunch thinobs thinobs.launch [calibration:=CAMCHAIN.yaml] [config:=thinobs.yaml] [left:=... right:=...] -->
 <launch>
-  <arg name="calibration" doc="a Kalibr camchain, an OpenCV stereo file or a EuRoC mav0/ folder"/>
+  <arg name="calibration" default="" doc="a Kalibr camchain, an OpenCV stereo file or a EuRoC mav0/ folder; empty: the cameras' camera_info (and their mountings from tf)"/>
   <arg name="config" default="" doc="the configuration file of thinobs run (thinobs config prints every key); empty: the defaults"/>
   <arg name="mode" default="stereo" doc="stereo, or mono (cam0 and odometry)"/>
   <arg name="backend" default="simd" doc="simd, opencl or ref"/>

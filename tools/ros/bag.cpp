@@ -65,15 +65,17 @@ int export_bag(const Sequence& seq, const fs::path& file, const BagTopics& topic
   if (!seq.sonar().empty()) t0 = std::min(t0, seq.sonar().front().t);
   write_mountings(bag, seq, topics, frames, t0);
   ++written;
-  for (const auto& e : csv::read_image_list(mav / "cam0" / "data.csv", {})) {
-    bag.write(topics.left, stamp(e.t), image_file_message(mav / "cam0" / "data" / e.filename, e.t, frames.left));
-    ++written;
-  }
-  if (seq.stereo())
-    for (const auto& e : csv::read_image_list(mav / "cam1" / "data.csv", {})) {
-      bag.write(topics.right, stamp(e.t), image_file_message(mav / "cam1" / "data" / e.filename, e.t, frames.right));
-      ++written;
+  const auto camera = [&](const char* name, const PinholeCamera& raw, bool right) {
+    const std::string& topic = right ? topics.right : topics.left;
+    const std::string& frame = right ? frames.right : frames.left;
+    for (const auto& e : csv::read_image_list(mav / name / "data.csv", {})) {
+      bag.write(right ? topics.right_info : topics.left_info, stamp(e.t), camera_info_message(raw, seq.geometry(), right, e.t, frame));
+      bag.write(topic, stamp(e.t), image_file_message(mav / name / "data" / e.filename, e.t, frame));
+      written += 2;
     }
+  };
+  camera("cam0", seq.left_camera(), false);
+  if (seq.stereo()) camera("cam1", *seq.right_camera(), true);
   for (const ImuSample& s : seq.imu()) {
     bag.write(topics.imu, stamp(s.t), imu_message(s, frames.imu));
     ++written;

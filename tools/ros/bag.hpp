@@ -1,6 +1,7 @@
 #pragma once
 // Sequences as ROS 1 bags and back (`thinobs bag export|import`): the
-// cameras as sensor_msgs/Image (mono8, the stored images unrectified), imu0
+// cameras as sensor_msgs/Image (mono8, the stored images unrectified) with
+// their sensor_msgs/CameraInfo, imu0
 // as sensor_msgs/Imu, odom0 as nav_msgs/Odometry, each sonar's reading as a
 // sensor_msgs/Range, the sensors' mountings on /tf_static, the ground truth
 // as geometry_msgs/PoseStamped on its own topic. Built when ROS is found
@@ -14,6 +15,7 @@ namespace thinobs::ros1 {
 
 struct BagTopics {
   std::string left = "/cam0/image_raw", right = "/cam1/image_raw", imu = "/imu0", odometry = "/odom0";
+  std::string left_info = "/cam0/camera_info", right_info = "/cam1/camera_info";
   std::string sonar = "/sonar0", tf_static = "/tf_static";
   std::string ground_truth = "/thinobs/ground_truth";
 };

@@ -43,6 +43,59 @@ cv::Mat1b grey_image(const sensor_msgs::Image& m, const std::string& what) {
   return grey;
 }
 
+sensor_msgs::CameraInfo camera_info_message(const PinholeCamera& raw, const RectifiedGeometry& g, bool right, Timestamp t,
+                                            const std::string& frame) {
+  sensor_msgs::CameraInfo m;
+  m.header.stamp = stamp(t);
+  m.header.frame_id = frame;
+  m.width = static_cast<std::uint32_t>(raw.width), m.height = static_cast<std::uint32_t>(raw.height);
+  m.K = {raw.fu, 0, raw.cu, 0, raw.fv, raw.cv, 0, 0, 1};
+  if (raw.distortion_model == DistortionModel::equidistant) {
+    m.distortion_model = "equidistant";
+    m.D.assign(raw.distortion.begin(), raw.distortion.end());
+  } else {
+    m.distortion_model = "plumb_bob";
+    m.D = {raw.distortion[0], raw.distortion[1], raw.distortion[2], raw.distortion[3], 0};
+  }
+  // Both rectified cameras look the way the rectified left one does (T_B_C).
+  const Eigen::Matrix3d R = g.T_B_C.linear().transpose() * raw.T_BS.linear();
+  for (int i = 0; i < 9; ++i) m.R[i] = R(i / 3, i % 3);
+  m.P = {g.fx, 0, g.cx, right ? -g.fx * g.baseline : 0, 0, g.fy, g.cy, 0, 0, 0, 1, 0};
+  return m;
+}
+
+PinholeCamera camera_from_info(const sensor_msgs::CameraInfo& m, const std::string& what) {
+  PinholeCamera c;
+  c.width = static_cast<int>(m.width), c.height = static_cast<int>(m.height);
+  c.fu = m.K[0], c.cu = m.K[2], c.fv = m.K[4], c.cv = m.K[5];
+  if (c.width <= 0 || c.height <= 0 || !(c.fu > 0) || !(c.fv > 0))
+    throw InputError(what + ": no calibration in it (size " + std::to_string(m.width) + "x" + std::to_string(m.height) +
+                     ", fx " + std::to_string(c.fu) + ")");
+  const std::string& model = m.distortion_model;
+  if (model == "equidistant" || model == "fisheye") {
+    c.distortion_model = DistortionModel::equidistant;
+    if (m.D.size() != 4) throw InputError(what + ": " + model + " with " + std::to_string(m.D.size()) + " coefficients (4 expected)");
+  } else if (model != "plumb_bob" && model != "rational_polynomial" && !(model.empty() && m.D.empty())) {
+    throw InputError(what + ": distortion model '" + model + "' (plumb_bob, rational_polynomial with k3..k6 = 0, or equidistant)");
+  }
+  for (std::size_t i = 0; i < m.D.size(); ++i) {
+    if (i < 4) c.distortion[i] = m.D[i];
+    else if (m.D[i] != 0) throw InputError(what + ": distortion coefficient " + std::to_string(i) + " is not 0 (k1 k2 p1 p2 only)");
+  }
+  return c;
+}
+
+Eigen::Isometry3d left_from_right(const sensor_msgs::CameraInfo& left, const sensor_msgs::CameraInfo& right) {
+  Eigen::Matrix3d R1, R2;
+  for (int i = 0; i < 9; ++i) R1(i / 3, i % 3) = left.R[i], R2(i / 3, i % 3) = right.R[i];
+  const double baseline = -right.P[3] / right.P[0];
+  // x_rect_left = R1 x_left; x_rect_right = R2 x_right = x_rect_left - (B, 0, 0).
+  Eigen::Isometry3d T_right_left = Eigen::Isometry3d::Identity();
+  T_right_left.linear() = R2.transpose() * R1;
+  T_right_left.translation() = -R2.transpose() * Eigen::Vector3d(baseline, 0, 0);
+  return T_right_left.inverse();
+}
+
 sensor_msgs::Imu imu_message(const ImuSample& s, const std::string& frame) {
   sensor_msgs::Imu m;
   m.header.stamp = stamp(s.t);

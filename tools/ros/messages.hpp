@@ -5,6 +5,7 @@
 #include <geometry_msgs/Pose.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -29,6 +30,17 @@ sensor_msgs::Image image_message(const cv::Mat& image, Timestamp t, const std::s
 // copy of bgr8, rgb8, bgra8 or rgba8. Throws InputError naming `what` for
 // another encoding or fewer bytes than step x height.
 cv::Mat1b grey_image(const sensor_msgs::Image& m, const std::string& what);
+
+// ROS's camera_info of one camera of a rectified pair: K and D of the raw
+// camera, R turning it into the rectified one, P projecting in the rectified
+// view (P(0,3) = -fx B for the right camera).
+sensor_msgs::CameraInfo camera_info_message(const PinholeCamera& raw, const RectifiedGeometry& g, bool right, Timestamp t,
+                                            const std::string& frame);
+// The raw camera of a camera_info: size, K, D (plumb_bob with k3 = 0, or
+// equidistant), T_BS the identity. Throws InputError naming `what`.
+PinholeCamera camera_from_info(const sensor_msgs::CameraInfo& m, const std::string& what);
+// left <- right of the raw cameras, from the pair's R and P.
+Eigen::Isometry3d left_from_right(const sensor_msgs::CameraInfo& left, const sensor_msgs::CameraInfo& right);
 
 sensor_msgs::Imu imu_message(const ImuSample& s, const std::string& frame);
 ImuSample imu_sample(const sensor_msgs::Imu& m);

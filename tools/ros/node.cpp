@@ -5,6 +5,7 @@
 // waits (briefly) until the IMU and odometry cover its time, feeds the
 // StreamingDetector and publishes.
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <image_transport/camera_common.h>
 #include <image_transport/image_transport.h>
 #include <message_filters/subscriber.h>
 #include <message_filters/sync_policies/approximate_time.h>
@@ -43,7 +44,7 @@ using sensor_msgs::ImageConstPtr;
 // What the node is told by its private parameters (docs/ROS.md).
 struct NodeParams {
   DetectorConfig config;
-  std::string calibration;  // a Kalibr or OpenCV file, or a EuRoC mav0/ folder
+  std::string calibration;  // a Kalibr or OpenCV file, or a EuRoC mav0/ folder; empty: the cameras' camera_info
   std::string body_frame = "body";
   std::vector<std::string> sonar_frames, sonar_topics{"sonar0"};
   double max_sample_wait_s = 0.1;  // how long a frame waits for IMU and odometry past its time
@@ -73,8 +74,7 @@ NodeParams read_params(const ros::NodeHandle& pnh) {
     if (mode != "stereo" && mode != "mono") throw InputError("parameter ~mode: '" + mode + "' (stereo or mono)");
     p.config.mode = mode == "mono" ? Mode::mono : Mode::stereo;
   }
-  if (!pnh.getParam("calibration", p.calibration) || p.calibration.empty())
-    throw InputError("parameter ~calibration: not set (a Kalibr camchain, an OpenCV stereo file or a EuRoC mav0/ folder)");
+  pnh.getParam("calibration", p.calibration);
   pnh.param("body_frame", p.body_frame, p.body_frame);
   p.sonar_frames = string_list(pnh, "sonar_frames", {});
   p.sonar_topics = string_list(pnh, "sonar_topics", p.sonar_topics);
@@ -86,8 +86,7 @@ NodeParams read_params(const ros::NodeHandle& pnh) {
   return p;
 }
 
-// The cameras of ~calibration placed on the body: a EuRoC folder's own
-// mountings (and its IMU's), else the IMU or the left camera is the body.
+// The cameras placed on the body, and the IMU.
 struct Rig {
   std::unique_ptr<Rectifier> rectifier;
   Eigen::Isometry3d T_B_imu = Eigen::Isometry3d::Identity();
@@ -95,21 +94,29 @@ struct Rig {
   int width = 0, height = 0;                                   // of the raw images
 };
 
-Rig read_rig(const NodeParams& p) {
+// `where` names the calibration in errors.
+Rig make_rig(const NodeParams& p, const StereoCalibration& c, const std::string& where, const Eigen::Isometry3d& T_B_imu) {
   Rig rig;
-  const fs::path file = p.calibration;
-  if (fs::is_directory(file) && fs::exists(file / "imu0" / "sensor.yaml")) rig.T_B_imu = yaml::read_imu(file / "imu0" / "sensor.yaml").T_BS;
-  const StereoCalibration c = in_body_frame(read_calibration(file), rig.T_B_imu, Eigen::Isometry3d::Identity());
-  if (p.config.mode == Mode::stereo && !c.right) throw InputError::at(file, 0, "has one camera: stereo mode needs two");
+  rig.T_B_imu = T_B_imu;
+  if (p.config.mode == Mode::stereo && !c.right) throw InputError(where + ": has one camera: stereo mode needs two");
   rig.T_B_left = c.left.T_BS;
   rig.width = c.left.width, rig.height = c.left.height;
   try {
     rig.rectifier = std::make_unique<Rectifier>(c.left, p.config.mode == Mode::stereo ? c.right : std::nullopt);
   } catch (const std::invalid_argument& e) {
-    throw InputError::at(file, 0, e.what());
+    throw InputError(where + ": " + e.what());
   }
-  if (const auto problem = rig_problem(p.config, rig.rectifier->geometry())) throw InputError::at(file, 0, *problem);
+  if (const auto problem = rig_problem(p.config, rig.rectifier->geometry())) throw InputError(where + ": " + *problem);
   return rig;
+}
+
+// ~calibration's cameras: a EuRoC folder's own mountings (and its IMU's),
+// else the IMU (Kalibr) or the left camera (OpenCV) is the body.
+Rig read_rig(const NodeParams& p) {
+  const fs::path file = p.calibration;
+  Eigen::Isometry3d T_B_imu = Eigen::Isometry3d::Identity();
+  if (fs::is_directory(file) && fs::exists(file / "imu0" / "sensor.yaml")) T_B_imu = yaml::read_imu(file / "imu0" / "sensor.yaml").T_BS;
+  return make_rig(p, in_body_frame(read_calibration(file), T_B_imu, Eigen::Isometry3d::Identity()), file.string(), T_B_imu);
 }
 
 struct Pair {
@@ -127,17 +134,14 @@ struct Inbox {
 
 class ThinobsNode {
  public:
-  ThinobsNode(ros::NodeHandle nh, ros::NodeHandle pnh, NodeParams params, Rig rig)
-      : nh_(nh), pnh_(pnh), p_(std::move(params)), rig_(std::move(rig)), overlay_images_(pnh) {
-    const RectifiedGeometry& g = rig_.rectifier->geometry();
+  // rig: from ~calibration, or nullopt to build it from camera_info at the first frame.
+  ThinobsNode(ros::NodeHandle nh, ros::NodeHandle pnh, NodeParams params, std::optional<Rig> rig)
+      : nh_(nh), pnh_(pnh), p_(std::move(params)), rig_(std::move(rig)), overlay_images_(pnh), tf_listener_(tf_) {
     alarm_pub_ = pnh_.advertise<std_msgs::Bool>("alarm", 10);
     obstacles_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("obstacles", 10);
     edges_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("edges", 10);
     overlay_pub_ = overlay_images_.advertise("overlay", 2);
     diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
-    legend_.disparity_per_inverse_depth = g.disparity_scale();
-    legend_.max_disparity = g.disparity_scale() / p_.config.volume.z_min;
-    if (!p_.sonar_frames.empty()) tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_);
 
     worker_ = std::thread([this] { work(); });
     // Inputs last: nothing arrives before the worker is there.
@@ -158,9 +162,18 @@ class ThinobsNode {
         exact_->registerCallback(&ThinobsNode::on_pair, this);
       }
     }
-    const std::string inputs = p_.config.mode == Mode::mono ? mono_sub_.getTopic() : left_sub_.getTopic() + " and " + right_sub_.getTopic();
-    ROS_INFO("thinobs: %s %dx%d on %s, waiting for %s", p_.config.mode == Mode::mono ? "mono" : "stereo", g.width, g.height,
-             p_.config.backend.c_str(), inputs.c_str());
+    std::string inputs = p_.config.mode == Mode::mono ? mono_sub_.getTopic() : left_sub_.getTopic() + " and " + right_sub_.getTopic();
+    if (!rig_) {
+      const std::string left = p_.config.mode == Mode::mono ? mono_sub_.getTopic() : left_sub_.getTopic();
+      info_subs_.push_back(nh_.subscribe<sensor_msgs::CameraInfo>(image_transport::getCameraInfoTopic(left), 2,
+                                                                  [this](const sensor_msgs::CameraInfoConstPtr& m) { on_info(m, 0); }));
+      if (p_.config.mode == Mode::stereo)
+        info_subs_.push_back(nh_.subscribe<sensor_msgs::CameraInfo>(image_transport::getCameraInfoTopic(right_sub_.getTopic()), 2,
+                                                                    [this](const sensor_msgs::CameraInfoConstPtr& m) { on_info(m, 1); }));
+      for (const ros::Subscriber& s : info_subs_) inputs += " with " + s.getTopic();
+    }
+    ROS_INFO("thinobs: %s on %s, waiting for %s", p_.config.mode == Mode::mono ? "mono" : "stereo", p_.config.backend.c_str(),
+             inputs.c_str());
     diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { publish_diagnostics(); });
   }
 
@@ -192,7 +205,16 @@ class ThinobsNode {
     }
     wake_.notify_all();
   }
-  void on_imu(const sensor_msgs::ImuConstPtr& m) { hand_over([&](Inbox& in) { in.imu.push_back(imu_sample(*m)); }); }
+  void on_imu(const sensor_msgs::ImuConstPtr& m) {
+    hand_over([&](Inbox& in) {
+      in.imu.push_back(imu_sample(*m));
+      if (imu_frame_.empty()) imu_frame_ = m->header.frame_id;
+    });
+  }
+  void on_info(const sensor_msgs::CameraInfoConstPtr& m, int camera) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    infos_[camera] = m;
+  }
   void on_odometry(const nav_msgs::OdometryConstPtr& m) {
     const std::optional<PoseSample> pose = pose_sample(*m);
     if (!pose) {
@@ -235,8 +257,45 @@ class ThinobsNode {
     wake_.notify_all();
   }
 
-  // The detector is made at the first frame: the sonar ring comes from tf, which may only then be there.
+  // Without ~calibration: the cameras of camera_info, the mountings of the
+  // left camera and the IMU on body_frame from tf (the body is the left
+  // camera where tf has none).
+  Rig rig_from_camera_info() {
+    sensor_msgs::CameraInfoConstPtr left, right;
+    std::string imu_frame;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      left = infos_[0], right = infos_[1];
+      imu_frame = imu_frame_;
+    }
+    const std::string left_topic = info_subs_.at(0).getTopic();
+    if (!left || (p_.config.mode == Mode::stereo && !right))
+      throw InputError("no camera_info yet on " + (left ? info_subs_.at(1).getTopic() : left_topic) + " (and no ~calibration)");
+    const auto mounting = [&](const std::string& frame) -> std::optional<Eigen::Isometry3d> {
+      if (frame.empty() || !tf_.canTransform(p_.body_frame, frame, ros::Time(0), ros::Duration(0.5))) return std::nullopt;
+      return isometry(tf_.lookupTransform(p_.body_frame, frame, ros::Time(0)).transform);
+    };
+    StereoCalibration c;
+    c.left = camera_from_info(*left, left_topic);
+    const std::optional<Eigen::Isometry3d> T_B_left = mounting(left->header.frame_id);
+    if (!T_B_left) ROS_WARN("thinobs: no tf %s <- %s: the body is the left camera", p_.body_frame.c_str(), left->header.frame_id.c_str());
+    c.left.T_BS = T_B_left.value_or(Eigen::Isometry3d::Identity());
+    if (p_.config.mode == Mode::stereo) {
+      c.right = camera_from_info(*right, info_subs_.at(1).getTopic());
+      c.right->T_BS = c.left.T_BS * left_from_right(*left, *right);
+    }
+    const std::optional<Eigen::Isometry3d> T_B_imu = mounting(imu_frame);
+    if (!imu_frame.empty() && !T_B_imu) ROS_WARN("thinobs: no tf %s <- %s: the IMU is taken at the body's axes", p_.body_frame.c_str(), imu_frame.c_str());
+    return make_rig(p_, c, left_topic, T_B_imu.value_or(Eigen::Isometry3d::Identity()));
+  }
+
+  // The detector is made at the first frame: the sonar ring (and without
+  // ~calibration, the cameras) come from tf and camera_info, which may only then be there.
   bool make_detector() {
+    if (!rig_) rig_ = rig_from_camera_info();
+    const RectifiedGeometry& g = rig_->rectifier->geometry();
+    legend_.disparity_per_inverse_depth = g.disparity_scale();
+    legend_.max_disparity = g.disparity_scale() / p_.config.volume.z_min;
     std::optional<SonarRing> ring;
     if (!p_.sonar_frames.empty()) {
       std::vector<Eigen::Isometry3d> poses;
@@ -260,10 +319,9 @@ class ThinobsNode {
       if (s == Severity::warning) ROS_WARN("thinobs: %s", m.c_str());
       else ROS_INFO("thinobs: %s", m.c_str());
     };
-    detector_.emplace(p_.config, rig_.rectifier->geometry(), ring, rig_.T_B_imu, report);
+    detector_.emplace(p_.config, g, ring, rig_->T_B_imu, report);
     // The rectified left camera, where the clouds are, as a frame of tf.
-    const RectifiedGeometry& g = rig_.rectifier->geometry();
-    static_tf_.sendTransform(transform_message(rig_.T_B_left.inverse() * g.T_B_C, left_frame_, camera_frame_, 0));
+    static_tf_.sendTransform(transform_message(rig_->T_B_left.inverse() * g.T_B_C, left_frame_, camera_frame_, 0));
     return true;
   }
 
@@ -312,7 +370,8 @@ class ThinobsNode {
       if (!make_detector()) throw InputError("no detector (see above)");
     }
     // Wait until IMU and odometry cover the frame, a newer pair arrives or the wait runs out.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(p_.max_sample_wait_s);
+    const auto wait_start = std::chrono::steady_clock::now();
+    const auto deadline = wait_start + std::chrono::duration<double>(p_.max_sample_wait_s);
     drain();
     while (!detector_->ready(pair.t)) {
       std::unique_lock<std::mutex> lock(mutex_);
@@ -323,17 +382,18 @@ class ThinobsNode {
       drain();
     }
     drain();
-    const RectifiedGeometry& g = rig_.rectifier->geometry();
+    const double waited_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wait_start).count();
+    const RectifiedGeometry& g = rig_->rectifier->geometry();
     const cv::Mat1b left = grey_image(*pair.left, "left image at " + std::to_string(pair.t));
-    if (left.cols != rig_.width || left.rows != rig_.height)
-      throw InputError("left image " + std::to_string(left.cols) + "x" + std::to_string(left.rows) + " where ~calibration is for " +
-                       std::to_string(rig_.width) + "x" + std::to_string(rig_.height));
-    const cv::Mat1b rect_left = rig_.rectifier->left(left);
+    if (left.cols != rig_->width || left.rows != rig_->height)
+      throw InputError("left image " + std::to_string(left.cols) + "x" + std::to_string(left.rows) + " where the calibration is for " +
+                       std::to_string(rig_->width) + "x" + std::to_string(rig_->height));
+    const cv::Mat1b rect_left = rig_->rectifier->left(left);
     cv::Mat1b rect_right;
     if (pair.right) {
       const cv::Mat1b right = grey_image(*pair.right, "right image at " + std::to_string(pair.t));
       if (right.size() != left.size()) throw InputError("right image of another size than the left");
-      rect_right = rig_.rectifier->right(right);
+      rect_right = rig_->rectifier->right(right);
     }
     detector_->process(pair.t, rect_left, rect_right, r);
     last_t_ = pair.t;
@@ -345,6 +405,7 @@ class ThinobsNode {
     last_state_ = r.tracking_lost ? "lost" : r.tracking_unreliable ? "disagrees with odometry" : "tracking";
     last_blind_ = r.blind;
     latency_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pair.received).count();
+    waited_ms_ = waited_ms;
   }
 
   void publish(const FrameResult& r, const cv::Mat1b& rect_left, const RectifiedGeometry& g) {
@@ -387,7 +448,9 @@ class ThinobsNode {
       add("obstacle edges", std::to_string(last_obstacles_));
       add("tracking", last_state_);
       add("blind", last_blind_ == Blindness::none ? "no" : blindness_name(last_blind_));
+      // From the pair's arrival to its results, of which waiting for IMU and odometry past its time.
       add("latency [ms]", std::to_string(latency_ms_));
+      add("waited for samples [ms]", std::to_string(waited_ms_));
       const std::pair<const char*, double> stages[] = {{"edges", last_.edges},       {"distance", last_.distance},
                                                        {"tracking", last_.tracking}, {"mapping", last_.mapping},
                                                        {"temporal", last_.temporal}, {"stereo", last_.stereo},
@@ -403,7 +466,7 @@ class ThinobsNode {
 
   ros::NodeHandle nh_, pnh_;
   NodeParams p_;
-  Rig rig_;
+  std::optional<Rig> rig_;  // the worker's once made
   OverlayLegend legend_;
   image_transport::ImageTransport overlay_images_;
   ros::Subscriber mono_sub_;
@@ -416,14 +479,17 @@ class ThinobsNode {
   image_transport::Publisher overlay_pub_;
   ros::WallTimer diagnostics_timer_;
   tf2_ros::Buffer tf_;
-  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  tf2_ros::TransformListener tf_listener_;
+  std::vector<ros::Subscriber> info_subs_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
 
-  std::mutex mutex_;  // pending_, inbox_, stopping_
+  std::mutex mutex_;  // pending_, inbox_, stopping_, infos_, imu_frame_
   std::condition_variable wake_;
   std::optional<Pair> pending_;
   Inbox inbox_;
   bool stopping_ = false;
+  sensor_msgs::CameraInfoConstPtr infos_[2];
+  std::string imu_frame_;
   std::mutex range_mutex_;
   SonarReading ranges_;  // the ring reading being gathered
   std::vector<bool> ranges_got_;
@@ -442,7 +508,7 @@ class ThinobsNode {
   int last_edges_ = 0, last_obstacles_ = 0;
   std::string last_state_ = "no frame yet";
   Blindness last_blind_ = Blindness::none;
-  double latency_ms_ = 0;
+  double latency_ms_ = 0, waited_ms_ = 0;
 };
 
 }  // namespace
@@ -462,7 +528,8 @@ int main(int argc, char** argv) {
   std::optional<thinobs::ros1::ThinobsNode> node;
   try {
     thinobs::ros1::NodeParams params = thinobs::ros1::read_params(pnh);
-    thinobs::ros1::Rig rig = thinobs::ros1::read_rig(params);
+    std::optional<thinobs::ros1::Rig> rig;
+    if (!params.calibration.empty()) rig = thinobs::ros1::read_rig(params);  // before any work
     node.emplace(nh, pnh, std::move(params), std::move(rig));
   } catch (const std::exception& e) {
     ROS_FATAL("thinobs: %s", e.what());
