@@ -157,14 +157,21 @@ endif()
 
 # ROS 1 builds: thinobs bag export and import give the sequence back; the
 # node on a bag played at its rate gives thinobs run's alarms, dropping no
-# frame (alone: a frame's time is what it measures).
+# frame (alone: a frame's time is what it measures). Without OpenMP the
+# detector takes about 50 ms a 640x480 frame on one core, the whole of a
+# 20 Hz frame's time: that build plays the bag at half its rate.
 if(THINOBS_ROS_BUILT)
+  if(THINOBS_OPENMP_BUILT)
+    set(ros_play_rate 1)
+  else()
+    set(ros_play_rate 0.5)
+  endif()
   thinobs_script_test(bag_export_then_import_gives_the_sequence_back ros/test_bag.sh
                       "bag round trip: .* same vision alarms; the EuRoC excerpt's bag .* runs as the excerpt" 600
                       $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/test-tmp/bag ${CMAKE_CURRENT_SOURCE_DIR}/data/euroc-v1-01-excerpt)
   thinobs_script_test(ros_node_on_a_played_bag_gives_the_runs_alarms ros/test_node.sh
-                      "thinobs_ros: every frame at the bag's rate, 0 dropped" 300
-                      $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/ros ${CMAKE_BINARY_DIR}/test-tmp/ros-node)
+                      "thinobs_ros: every frame at ${ros_play_rate} x the bag's rate, 0 dropped" 300
+                      $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/ros ${CMAKE_BINARY_DIR}/test-tmp/ros-node ${ros_play_rate})
   set_tests_properties(ros_node_on_a_played_bag_gives_the_runs_alarms PROPERTIES RUN_SERIAL TRUE)
 endif()
 

@@ -21,6 +21,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <csignal>
 #include <map>
 #include <mutex>
@@ -184,8 +185,12 @@ class ThinobsNode {
     }
     wake_.notify_all();
     if (worker_.joinable()) worker_.join();
-    ROS_INFO("thinobs: %d frames processed, %d dropped (the detector busy), %d skipped", processed_.load(), dropped_.load(),
-             skipped_.load());
+    std::vector<double> ms(latencies_.begin(), latencies_.end());
+    std::sort(ms.begin(), ms.end());
+    const auto at = [&](double q) { return ms.empty() ? 0.0 : ms[static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1))]; };
+    ROS_INFO("thinobs: %d frames processed, %d dropped (the detector busy), %d skipped; latency median %.1f ms, p95 %.1f ms, "
+             "max %.1f ms (the last %zu frames)",
+             processed_.load(), dropped_.load(), skipped_.load(), at(0.5), at(0.95), ms.empty() ? 0.0 : ms.back(), ms.size());
   }
 
  private:
@@ -331,7 +336,10 @@ class ThinobsNode {
       std::lock_guard<std::mutex> lock(mutex_);
       std::swap(in, inbox_);
     }
-    for (const ImuSample& s : in.imu) detector_->add_imu(s);
+    for (const ImuSample& s : in.imu) {
+      detector_->add_imu(s);
+      newest_imu_ = std::max(newest_imu_.value_or(s.t), s.t);
+    }
     for (const PoseSample& s : in.odometry) detector_->add_odometry(s);
     for (const SonarReading& r : in.sonar) detector_->add_sonar(r);
   }
@@ -366,14 +374,16 @@ class ThinobsNode {
       ROS_WARN("thinobs: frame %lld is not after the last one (%lld): time went back (a bag played again?); the detector starts afresh",
                static_cast<long long>(pair.t), static_cast<long long>(*last_t_));
       detector_.reset();
-      last_t_.reset();
+      last_t_.reset(), newest_imu_.reset();
       if (!make_detector()) throw InputError("no detector (see above)");
     }
-    // Wait until IMU and odometry cover the frame, a newer pair arrives or the wait runs out.
+    // Wait until IMU and odometry cover the frame's time and the IMU, the
+    // fastest stream, has passed it (so that what was stamped at it on other
+    // topics, a sonar reading, is in too); or a newer pair arrives, or the wait runs out.
     const auto wait_start = std::chrono::steady_clock::now();
     const auto deadline = wait_start + std::chrono::duration<double>(p_.max_sample_wait_s);
     drain();
-    while (!detector_->ready(pair.t)) {
+    while (!detector_->ready(pair.t) || (newest_imu_ && *newest_imu_ <= pair.t)) {
       std::unique_lock<std::mutex> lock(mutex_);
       if (!wake_.wait_until(lock, deadline, [&] { return stopping_ || pending_ || !inbox_.imu.empty() || !inbox_.odometry.empty(); }) ||
           stopping_ || pending_)
@@ -406,6 +416,8 @@ class ThinobsNode {
     last_blind_ = r.blind;
     latency_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pair.received).count();
     waited_ms_ = waited_ms;
+    latencies_.push_back(latency_ms_);
+    if (latencies_.size() > 1000) latencies_.pop_front();
   }
 
   void publish(const FrameResult& r, const cv::Mat1b& rect_left, const RectifiedGeometry& g) {
@@ -498,7 +510,7 @@ class ThinobsNode {
 
   // The worker's own.
   std::optional<StreamingDetector> detector_;
-  std::optional<Timestamp> last_t_;
+  std::optional<Timestamp> last_t_, newest_imu_;
   std::string left_frame_, camera_frame_;
 
   std::atomic<int> processed_{0}, dropped_{0}, skipped_{0};
@@ -509,6 +521,7 @@ class ThinobsNode {
   std::string last_state_ = "no frame yet";
   Blindness last_blind_ = Blindness::none;
   double latency_ms_ = 0, waited_ms_ = 0;
+  std::deque<double> latencies_;  // the last frames' latency, the wait for samples in it
 };
 
 }  // namespace
