@@ -171,7 +171,8 @@ if(THINOBS_ROS_BUILT)
                       $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/test-tmp/bag ${CMAKE_CURRENT_SOURCE_DIR}/data/euroc-v1-01-excerpt)
   thinobs_script_test(ros_node_on_a_played_bag_gives_the_runs_alarms ros/test_node.sh
                       "thinobs_ros: every frame at ${ros_play_rate} x the bag's rate, 0 dropped" 300
-                      $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/ros ${CMAKE_BINARY_DIR}/test-tmp/ros-node ${ros_play_rate})
+                      $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/ros ${CMAKE_BINARY_DIR}/test-tmp/ros-node ${ros_play_rate}
+                      ${CMAKE_CURRENT_SOURCE_DIR}/data/euroc-v1-01-excerpt)
   set_tests_properties(ros_node_on_a_played_bag_gives_the_runs_alarms PROPERTIES RUN_SERIAL TRUE)
 endif()
 

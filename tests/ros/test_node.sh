@@ -2,13 +2,14 @@
 # thinobs_ros on bags played at their rate (tools/scripts/ros_replay.sh:
 # roscore on a free port, the node by roslaunch, rosbag play and record), for
 # a scene of vision alarms and one of sonar alarms, with the cameras from a
-# calibration file and from camera_info. The recorded /thinobs/alarm equals
+# calibration file and from camera_info; and the EuRoC excerpt's bag through
+# launch/euroc.launch. The recorded /thinobs/alarm equals
 # `thinobs run`'s alarm column frame for frame, each /thinobs/obstacles cloud
 # has the run's n_obstacle_edges points at the frame's stamp, and no frame is dropped.
-# Usage: test_node.sh THINOBS ROS_PACKAGES WORK_DIR RATE  (ROS_PACKAGES: the build's ros/ folder;
-#   RATE: rosbag play's, 1 but where the detector runs on one core)
+# Usage: test_node.sh THINOBS ROS_PACKAGES WORK_DIR RATE EUROC_EXCERPT  (ROS_PACKAGES: the
+#   build's ros/ folder; RATE: rosbag play's, 1 but where the detector runs on one core)
 set -euo pipefail
-thinobs=$1 work=$3
+thinobs=$1 work=$3 euroc=$5
 export ROS_PACKAGES=$2 RATE=$4
 replay=$(dirname "$0")/../../tools/scripts/ros_replay.sh
 rm -rf "$work"
@@ -27,11 +28,14 @@ sequence() {
 
 # play NAME HOW [ROSLAUNCH_ARGS...]: sequence NAME's bag through the node, compared with thinobs run.
 play() {
-  local name=$1 how=$2 dir=$work/$1/$3 seq=$work/$1 sonars
+  local name=$1 how=$2 dir=$work/$1/$3 seq=$work/$1 sonars args=()
   shift 3
-  sonars=$(sed -n 's/^count: *//p' "$seq/seq/mav0/sonar0/sensor.yaml")
-  bash "$replay" "$seq/seq.bag" "$dir" config:="$seq/config.yaml" \
-    sonar_frames:="$(seq -s, -f "sonar0_%g" 0 $((sonars - 1)))" "$@" > "$dir.said"
+  [ -f "$seq/config.yaml" ] && args+=(config:="$seq/config.yaml")
+  if [ -f "$seq/seq/mav0/sonar0/sensor.yaml" ]; then
+    sonars=$(sed -n 's/^count: *//p' "$seq/seq/mav0/sonar0/sensor.yaml")
+    args+=(sonar_frames:="$(seq -s, -f "sonar0_%g" 0 $((sonars - 1)))")
+  fi
+  bash "$replay" "$seq/seq.bag" "$dir" "${args[@]}" "$@" > "$dir.said"
   local frames
   frames=$(tail -n +2 "$seq/run/frames.csv" | wc -l)
   grep -q "thinobs: $frames frames processed, 0 dropped" "$dir.said" ||
@@ -60,4 +64,9 @@ sequence wall white_wall 50
 play cable "calibration file" calibration calibration:="$work/cable/seq/mav0"
 play wall "calibration file" calibration calibration:="$work/wall/seq/mav0"
 play cable "camera_info" camera_info
+mkdir -p "$work/euroc"
+ln -s "$(cd "$euroc" && pwd)" "$work/euroc/seq"
+"$thinobs" bag export "$euroc" -o "$work/euroc/seq.bag" 2> /dev/null
+"$thinobs" run "$euroc" -o "$work/euroc/run" --outputs "" 2> /dev/null
+LAUNCH=euroc.launch play euroc "euroc.launch" launch mav0:="$work/euroc/seq/mav0"
 echo "thinobs_ros: every frame at $RATE x the bag's rate, 0 dropped, the alarms and obstacle clouds of thinobs run"

@@ -31,6 +31,7 @@
 #include "host/io/calibration.hpp"
 #include "host/io/rectify.hpp"
 #include "host/io/sensor_yaml.hpp"
+#include "host/pipeline/backends.hpp"
 #include "host/pipeline/config.hpp"
 #include "host/pipeline/streaming_detector.hpp"
 #include "tools/io/results.hpp"
@@ -69,7 +70,11 @@ NodeParams read_params(const ros::NodeHandle& pnh) {
   NodeParams p;
   std::string config_file, backend, device, mode;
   if (pnh.getParam("config", config_file) && !config_file.empty()) load_config(config_file, p.config);
-  if (pnh.getParam("backend", backend) && !backend.empty()) p.config.backend = backend;
+  if (pnh.getParam("backend", backend) && !backend.empty()) {
+    if (std::find(std::begin(kBackendNames), std::end(kBackendNames), backend) == std::end(kBackendNames))
+      throw InputError("parameter ~backend: '" + backend + "' (simd, ref or opencl)");
+    p.config.backend = backend;
+  }
   if (pnh.getParam("device", device) && !device.empty()) p.config.opencl_device = device;
   if (pnh.getParam("mode", mode) && !mode.empty()) {
     if (mode != "stereo" && mode != "mono") throw InputError("parameter ~mode: '" + mode + "' (stereo or mono)");
@@ -145,13 +150,13 @@ class ThinobsNode {
     diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
 
     worker_ = std::thread([this] { work(); });
-    // Inputs last: nothing arrives before the worker is there.
     imu_sub_ = nh_.subscribe("imu0", 1000, &ThinobsNode::on_imu, this);
     odometry_sub_ = nh_.subscribe("odom0", 1000, &ThinobsNode::on_odometry, this);
     if (!p_.sonar_frames.empty())
       for (const std::string& topic : p_.sonar_topics) sonar_subs_.push_back(nh_.subscribe(topic, 100, &ThinobsNode::on_range, this));
     if (p_.config.mode == Mode::mono) {
-      mono_sub_ = nh_.subscribe<Image>("cam0/image_raw", 2, boost::function<void(const ImageConstPtr&)>([this](const ImageConstPtr& m) { on_pair(m, nullptr); }));
+      const boost::function<void(const ImageConstPtr&)> on_image = [this](const ImageConstPtr& m) { on_pair(m, nullptr); };
+      mono_sub_ = nh_.subscribe<Image>("cam0/image_raw", 2, on_image);
     } else {
       left_sub_.subscribe(nh_, "cam0/image_raw", p_.queue_size);
       right_sub_.subscribe(nh_, "cam1/image_raw", p_.queue_size);
@@ -375,6 +380,14 @@ class ThinobsNode {
                static_cast<long long>(pair.t), static_cast<long long>(*last_t_));
       detector_.reset();
       last_t_.reset(), newest_imu_.reset();
+      {
+        // What waits from the last play is newer than this frame: it would make the new play's samples look late.
+        std::lock_guard<std::mutex> lock(mutex_);
+        const auto after = [&](const auto& sample) { return sample.t > pair.t; };
+        inbox_.imu.erase(std::remove_if(inbox_.imu.begin(), inbox_.imu.end(), after), inbox_.imu.end());
+        inbox_.odometry.erase(std::remove_if(inbox_.odometry.begin(), inbox_.odometry.end(), after), inbox_.odometry.end());
+        inbox_.sonar.erase(std::remove_if(inbox_.sonar.begin(), inbox_.sonar.end(), after), inbox_.sonar.end());
+      }
       if (!make_detector()) throw InputError("no detector (see above)");
     }
     // Wait until IMU and odometry cover the frame's time and the IMU, the
@@ -543,6 +556,10 @@ int main(int argc, char** argv) {
     thinobs::ros1::NodeParams params = thinobs::ros1::read_params(pnh);
     std::optional<thinobs::ros1::Rig> rig;
     if (!params.calibration.empty()) rig = thinobs::ros1::read_rig(params);  // before any work
+    // The backend once now: OpenCL's programs are built (and kept for the
+    // process) before the first frame, which would otherwise wait seconds for them.
+    thinobs::make_backend(params.config.backend, params.config.opencl_device,
+                          [](thinobs::Severity, const std::string& m) { ROS_WARN("thinobs: %s", m.c_str()); });
     node.emplace(nh, pnh, std::move(params), std::move(rig));
   } catch (const std::exception& e) {
     ROS_FATAL("thinobs: %s", e.what());

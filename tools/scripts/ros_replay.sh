@@ -6,8 +6,9 @@
 # (frames processed, dropped, latency). The command behind docs/ROS.md's numbers.
 # Usage: tools/scripts/ros_replay.sh BAG OUT [roslaunch arguments: calibration:=... config:=...]
 #   OUT gets recorded.bag, node.log, play.log. Topics played: the images,
-#   imu0, odom0 and tf_static; camera_info when no calibration:= is given,
-#   sonar0 when sonar_frames:= is.
+#   imu0, odom0 and tf_static; camera_info when neither calibration:= nor
+#   mav0:= is given, sonar0 when sonar_frames:= is.
+#   LAUNCH (default thinobs.launch): the launch file, euroc.launch for mav0:=.
 #   ROS_PACKAGES (default build/ros): the folder that holds the thinobs package.
 #   RATE (default 1): rosbag play's rate factor.
 set -euo pipefail
@@ -31,12 +32,12 @@ rosparam get /run_id > /dev/null 2>&1 || { echo "ros_replay: roscore did not sta
 
 rosbag record -O "$out/recorded.bag" /thinobs/alarm /thinobs/obstacles > "$out/record.log" 2>&1 &
 recorder=$!
-roslaunch thinobs thinobs.launch "$@" > "$out/node.log" 2>&1 &
+roslaunch thinobs "${LAUNCH:-thinobs.launch}" "$@" > "$out/node.log" 2>&1 &
 node=$!
 pids+=("$recorder" "$node")
 # --wait-for-subscribers waits for every topic played: camera_info only where the node listens to it.
 topics=(/cam0/image_raw /cam1/image_raw /imu0 /odom0 /tf_static)
-[[ " $* " == *" calibration:="[^\ ]* ]] || topics+=(/cam0/camera_info /cam1/camera_info)
+[[ " $* " == *" calibration:="[^\ ]* || " $* " == *" mav0:="[^\ ]* ]] || topics+=(/cam0/camera_info /cam1/camera_info)
 [[ " $* " == *" sonar_frames:="[^\ ]* ]] && topics+=(/sonar0)
 # -d 1: a second for the recorder to connect to the node's topics.
 rosbag play -q --wait-for-subscribers -d 1 -r "${RATE:-1}" "$bag" --topics "${topics[@]}" > "$out/play.log" 2>&1
