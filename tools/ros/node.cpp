@@ -217,7 +217,7 @@ class ThinobsNode {
   }
   void on_imu(const sensor_msgs::ImuConstPtr& m) {
     hand_over([&](Inbox& in) {
-      in.imu.push_back(imu_sample(*m));
+      put_in(in.imu, imu_sample(*m), last_in_.imu);
       if (imu_frame_.empty()) imu_frame_ = m->header.frame_id;
     });
   }
@@ -232,7 +232,7 @@ class ThinobsNode {
                         static_cast<long long>(nanoseconds(m->header.stamp)));
       return;
     }
-    hand_over([&](Inbox& in) { in.odometry.push_back(*pose); });
+    hand_over([&](Inbox& in) { put_in(in.odometry, *pose, last_in_.odometry); });
   }
   // A ring reading is the Ranges that share a stamp, one per sonar frame; a
   // sonar missing from it counts as no echo.
@@ -255,8 +255,22 @@ class ThinobsNode {
     if (std::all_of(ranges_got_.begin(), ranges_got_.end(), [](bool b) { return b; })) flush_ranges();
   }
   void flush_ranges() {
-    if (!ranges_.range_m.empty()) hand_over([&](Inbox& in) { in.sonar.push_back(ranges_); });
+    if (!ranges_.range_m.empty()) hand_over([&](Inbox& in) { put_in(in.sonar, ranges_, last_in_.sonar); });
     ranges_.range_m.clear();
+  }
+  // A stream whose time goes back by more than the late window (a bag played
+  // again) starts afresh: what still waits of it is the last play's, and
+  // would make the new play's samples look late.
+  template <class Sample>
+  void put_in(std::vector<Sample>& waiting, const Sample& s, std::optional<Timestamp>& last) {
+    const auto window = static_cast<Timestamp>(p_.config.stream.late_window_s * 1e9);
+    if (last && s.t + window < *last) {
+      waiting.erase(std::remove_if(waiting.begin(), waiting.end(), [&](const Sample& w) { return w.t > s.t; }), waiting.end());
+      last = s.t;
+    } else {
+      last = std::max(last.value_or(s.t), s.t);
+    }
+    waiting.push_back(s);
   }
   template <class F>
   void hand_over(F put) {
@@ -380,14 +394,7 @@ class ThinobsNode {
                static_cast<long long>(pair.t), static_cast<long long>(*last_t_));
       detector_.reset();
       last_t_.reset(), newest_imu_.reset();
-      {
-        // What waits from the last play is newer than this frame: it would make the new play's samples look late.
-        std::lock_guard<std::mutex> lock(mutex_);
-        const auto after = [&](const auto& sample) { return sample.t > pair.t; };
-        inbox_.imu.erase(std::remove_if(inbox_.imu.begin(), inbox_.imu.end(), after), inbox_.imu.end());
-        inbox_.odometry.erase(std::remove_if(inbox_.odometry.begin(), inbox_.odometry.end(), after), inbox_.odometry.end());
-        inbox_.sonar.erase(std::remove_if(inbox_.sonar.begin(), inbox_.sonar.end(), after), inbox_.sonar.end());
-      }
+      r = FrameResult();
       if (!make_detector()) throw InputError("no detector (see above)");
     }
     // Wait until IMU and odometry cover the frame's time and the IMU, the
@@ -508,10 +515,13 @@ class ThinobsNode {
   std::vector<ros::Subscriber> info_subs_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
 
-  std::mutex mutex_;  // pending_, inbox_, stopping_, infos_, imu_frame_
+  std::mutex mutex_;  // pending_, inbox_, last_in_, stopping_, infos_, imu_frame_
   std::condition_variable wake_;
   std::optional<Pair> pending_;
   Inbox inbox_;
+  struct {
+    std::optional<Timestamp> imu, odometry, sonar;
+  } last_in_;  // each stream's last time handed over
   bool stopping_ = false;
   sensor_msgs::CameraInfoConstPtr infos_[2];
   std::string imu_frame_;
