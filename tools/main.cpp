@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
   // bag
   auto* bag_cmd = app.add_subcommand("bag", "sequences as ROS 1 bags and back");
   bag_cmd->require_subcommand(1);
-  auto* bag_export = bag_cmd->add_subcommand("export", "write a sequence as a bag (images, imu0, odom0, ground truth)");
+  auto* bag_export = bag_cmd->add_subcommand("export", "write a sequence as a bag (images with camera_info, imu0, odom0, sonar Ranges, tf_static, ground truth; docs/ROS.md)");
   auto* bag_import = bag_cmd->add_subcommand("import", "write a sequence (docs/DATA.md) from a bag");
   std::string bag_in, bag_out, bag_sensors;
   ros1::BagTopics topics;

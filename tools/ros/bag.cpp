@@ -36,9 +36,8 @@ void write_mountings(rosbag::Bag& bag, const Sequence& seq, const BagTopics& top
       tf.transforms.push_back(transform_message(poses[i], frames.body, frames.sonar(static_cast<int>(i)), t0));
   }
   // A connection header given to Bag::write replaces rosbag's own: the type's fields go in too.
-  using Traits = ros::message_traits::DataType<tf2_msgs::TFMessage>;
   auto header = boost::make_shared<ros::M_string>();
-  (*header)["type"] = Traits::value();
+  (*header)["type"] = ros::message_traits::DataType<tf2_msgs::TFMessage>::value();
   (*header)["md5sum"] = ros::message_traits::MD5Sum<tf2_msgs::TFMessage>::value();
   (*header)["message_definition"] = ros::message_traits::Definition<tf2_msgs::TFMessage>::value();
   (*header)["callerid"] = "/thinobs_bag_export";
