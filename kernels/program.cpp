@@ -37,16 +37,6 @@ void choose_launch_shapes(Program& p, bool cpu, bool narrow) {
   p.local_walk = cpu ? 1 : std::min<std::size_t>(64, std::min(d.max_work_group, d.max_item_sizes[0]));
 }
 
-std::string options_for(const Program& p) {
-  std::string o = "-cl-std=CL1.2 -DBLUR_SHIFT=" + std::to_string(2 * EdgePlan::kTapBits - EdgePlan::kBlurBits) +
-                  " -DPIXELS_PER_ITEM=" + std::to_string(p.pixels_per_item) +
-                  " -DMAX_BLUR_RADIUS=" + std::to_string(Program::kMaxBlurRadius) +
-                  " -DHYSTERESIS_SERIAL=" + std::to_string(p.serial_hysteresis ? 1 : 0) +
-                  " -DTILE_W=" + std::to_string(p.tile_w) + " -DTILE_H=" + std::to_string(p.tile_h);
-  // Division and square root as the host rounds them: the same bits as ref/.
-  if (p.device.correctly_rounded) o += " -cl-fp32-correctly-rounded-divide-sqrt";
-  return o;
-}
 
 // The largest tile that both the device and the built kernel take (its
 // registers and local memory can lower the device's limit).
@@ -62,14 +52,14 @@ std::unique_ptr<Program> build(const DeviceInfo& device, KernelShape shape) {
   // chain to cross them (64x32 took 1.3 ms a frame at 640x480).
   if (cpu) {
     p->tile_w = 256, p->tile_h = 64;
-    p->options = options_for(*p);
+    p->options = build_options(*p);
     p->program = build_source(p->context, device, kernel_source(), p->options);
     return p;
   }
   for (const auto& [w, h] : kTiles) {
     if (!tile_fits(device, w, h)) continue;
     p->tile_w = w, p->tile_h = h;
-    p->options = options_for(*p);
+    p->options = build_options(*p);
     p->program = build_source(p->context, device, kernel_source(), p->options);
     const cl::Kernel hysteresis(p->program, "hysteresis_pass");
     if (hysteresis.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(device.device) >= static_cast<std::size_t>(w) * h)
@@ -79,6 +69,17 @@ std::unique_ptr<Program> build(const DeviceInfo& device, KernelShape shape) {
 }
 
 }  // namespace
+
+std::string build_options(const Program& p) {
+  std::string o = "-cl-std=CL1.2 -DBLUR_SHIFT=" + std::to_string(2 * EdgePlan::kTapBits - EdgePlan::kBlurBits) +
+                  " -DPIXELS_PER_ITEM=" + std::to_string(p.pixels_per_item) +
+                  " -DMAX_BLUR_RADIUS=" + std::to_string(Program::kMaxBlurRadius) +
+                  " -DHYSTERESIS_SERIAL=" + std::to_string(p.serial_hysteresis ? 1 : 0) +
+                  " -DTILE_W=" + std::to_string(p.tile_w) + " -DTILE_H=" + std::to_string(p.tile_h);
+  // Division and square root as the host rounds them: the same bits as ref/.
+  if (p.device.correctly_rounded) o += " -cl-fp32-correctly-rounded-divide-sqrt";
+  return o;
+}
 
 cl::Program build_source(const cl::Context& context, const DeviceInfo& device, const std::string& source,
                          const std::string& options) {

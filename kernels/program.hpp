@@ -32,6 +32,11 @@ struct Program {
   static constexpr int kMaxBlurRadius = 8;
 };
 
+// The -D options of a program's shape (its tiles, pixels a work-item, blur
+// radius) and the rounding flag its device allows: what it is built with,
+// and what tests/test_kernel_targets.cpp compiles the kernels for GPUs with.
+std::string build_options(const Program& p);
+
 // Builds OpenCL C for a device; throws std::runtime_error with the device's
 // build log when it does not build.
 cl::Program build_source(const cl::Context& context, const DeviceInfo& device, const std::string& source,

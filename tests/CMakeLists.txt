@@ -33,7 +33,13 @@ add_executable(thinobs_tests
   test_environment.cpp
 )
 if(THINOBS_OPENCL_BUILT)
-  target_sources(thinobs_tests PRIVATE test_opencl.cpp)
+  target_sources(thinobs_tests PRIVATE test_opencl.cpp test_kernel_targets.cpp)
+  # The kernels compiled for GPU targets (SPIR, PTX, GCN) by clang, which setup installs for the tests.
+  find_program(THINOBS_KERNEL_CLANG NAMES clang-14 clang-15 clang DOC "clang that compiles the kernels for GPU targets")
+  if(NOT THINOBS_KERNEL_CLANG)
+    set(THINOBS_KERNEL_CLANG "")
+  endif()
+  target_compile_definitions(thinobs_tests PRIVATE THINOBS_KERNEL_CLANG="${THINOBS_KERNEL_CLANG}")
 endif()
 target_link_libraries(thinobs_tests PRIVATE thinobs_tools GTest::gtest_main)
 if(THINOBS_ROS_BUILT)

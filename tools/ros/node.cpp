@@ -3,7 +3,7 @@
 // replaces one still waiting, which is counted as dropped), IMU, odometry and
 // sonar messages into an inbox. One worker thread takes the newest pair,
 // waits (briefly) until the IMU and odometry cover its time, feeds the
-// StreamingDetector and publishes.
+// StreamingDetector as `thinobs run` does, and publishes.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <image_transport/camera_common.h>
 #include <image_transport/image_transport.h>
@@ -21,9 +21,8 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <deque>
 #include <csignal>
-#include <map>
+#include <deque>
 #include <mutex>
 #include <sstream>
 #include <thread>
