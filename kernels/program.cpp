@@ -12,12 +12,17 @@ namespace thinobs::opencl {
 
 namespace {
 
-constexpr std::pair<int, int> kTiles[] = {{32, 8}, {16, 8}, {16, 4}, {8, 4}, {4, 4}, {2, 2}, {1, 1}};
+constexpr std::pair<int, int> kTiles[] = {{16, 8}, {16, 4}, {8, 4}, {4, 4}, {2, 2}, {1, 1}};
+// A GPU's work-groups: its own maximum or this, whichever is less. Embedded
+// GPUs often report 256 or more but run a kernel of many registers only in
+// smaller groups, or slowly.
+constexpr std::size_t kMaxGpuWorkGroup = 128;
 
 // Does a hysteresis tile (a work-group a tile) fit what the device reports?
 bool tile_fits(const DeviceInfo& d, int w, int h) {
   const std::size_t bytes = static_cast<std::size_t>(w + 2) * (h + 2) + 64;
-  return static_cast<std::size_t>(w) * h <= d.max_work_group && static_cast<std::size_t>(w) <= d.max_item_sizes[0] &&
+  return static_cast<std::size_t>(w) * h <= std::min(d.max_work_group, kMaxGpuWorkGroup) &&
+         static_cast<std::size_t>(w) <= d.max_item_sizes[0] &&
          static_cast<std::size_t>(h) <= d.max_item_sizes[1] && bytes <= d.local_memory;
 }
 
@@ -31,10 +36,10 @@ void choose_launch_shapes(Program& p, bool cpu, bool narrow) {
   if (narrow) p.pixels_per_item = std::max(2, p.pixels_per_item / 2);
   // A GPU: 32 pixels of a row by 4 rows. A CPU: 8 vectors by 8 rows, so that a
   // row's few vectors are not rounded up to many idle work-items.
-  p.local_x = std::min<std::size_t>(cpu ? 8 : 32, std::min(d.max_work_group, d.max_item_sizes[0]));
-  p.local_y =
-      std::max<std::size_t>(1, std::min<std::size_t>({cpu ? 8u : 4u, d.max_work_group / p.local_x, d.max_item_sizes[1]}));
-  p.local_walk = cpu ? 1 : std::min<std::size_t>(64, std::min(d.max_work_group, d.max_item_sizes[0]));
+  const std::size_t group = cpu ? d.max_work_group : std::min(d.max_work_group, kMaxGpuWorkGroup);
+  p.local_x = std::min<std::size_t>(cpu ? 8 : 32, std::min(group, d.max_item_sizes[0]));
+  p.local_y = std::max<std::size_t>(1, std::min<std::size_t>({cpu ? 8u : 4u, group / p.local_x, d.max_item_sizes[1]}));
+  p.local_walk = cpu ? 1 : std::min<std::size_t>(64, std::min(group, d.max_item_sizes[0]));
 }
 
 

@@ -29,12 +29,13 @@ constexpr Target kTargets[] = {{"spir", "-target spir-unknown-unknown -emit-llvm
                                {"amdgcn", "-target amdgcn-amd-amdhsa -mcpu=gfx900 -nogpulib -S"}};
 
 // The shapes program_for builds: a GPU's with its largest and smallest
-// hysteresis tile, a CPU's (serial hysteresis, 16 pixels a work-item).
+// hysteresis tile (16x8: work-groups of at most 128), a CPU's (serial
+// hysteresis, 16 pixels a work-item).
 std::vector<std::pair<std::string, Program>> shapes() {
   std::vector<std::pair<std::string, Program>> out;
   Program gpu;
-  gpu.tile_w = 32, gpu.tile_h = 8;
-  out.emplace_back("gpu 32x8 tiles", gpu);
+  gpu.tile_w = 16, gpu.tile_h = 8;
+  out.emplace_back("gpu 16x8 tiles", gpu);
   gpu.tile_w = 1, gpu.tile_h = 1;
   out.emplace_back("gpu 1x1 tiles", gpu);
   Program cpu;
@@ -94,8 +95,8 @@ TEST(KernelTargets, EveryKernelCompilesForGpuTargetsWithoutFp64AndWithLittleLoca
       if (std::string(t.name) == "nvptx64") {
         EXPECT_EQ(code.find(".f64"), std::string::npos) << shape << ": fp64 in the kernels";
         for (const auto& [kernel, bytes] : shared_bytes(code)) EXPECT_LE(bytes, 16 * 1024) << shape << ": " << kernel;
-        if (shape == "gpu 32x8 tiles") {
-          EXPECT_EQ(shared_bytes(code)["hysteresis_pass"], (32 + 2) * (8 + 2) + 4);  // the tile and its border, `grew`
+        if (shape == "gpu 16x8 tiles") {
+          EXPECT_EQ(shared_bytes(code)["hysteresis_pass"], (16 + 2) * (8 + 2) + 4);  // the tile and its border, `grew`
         }
       }
       ++compiled;
