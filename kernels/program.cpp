@@ -42,7 +42,6 @@ void choose_launch_shapes(Program& p, bool cpu, bool narrow) {
   p.local_walk = cpu ? 1 : std::min<std::size_t>(64, std::min(group, d.max_item_sizes[0]));
 }
 
-
 // The largest tile that both the device and the built kernel take (its
 // registers and local memory can lower the device's limit).
 std::unique_ptr<Program> build(const DeviceInfo& device, KernelShape shape) {

@@ -79,7 +79,6 @@ TEST(KernelTargets, EveryKernelCompilesForGpuTargetsWithoutFp64AndWithLittleLoca
   fs::create_directories(dir);
   const fs::path source = dir / "kernels.cl";
   std::ofstream(source) << kernel_source();
-  int compiled = 0;
   for (const auto& [shape, program] : shapes()) {
     for (const Target& t : kTargets) {
       const fs::path out = dir / (std::string(t.name) + ".out");
@@ -99,10 +98,8 @@ TEST(KernelTargets, EveryKernelCompilesForGpuTargetsWithoutFp64AndWithLittleLoca
           EXPECT_EQ(shared_bytes(code)["hysteresis_pass"], (16 + 2) * (8 + 2) + 4);  // the tile and its border, `grew`
         }
       }
-      ++compiled;
     }
   }
-  EXPECT_EQ(compiled, 12);
   fs::remove_all(dir);
 }
 

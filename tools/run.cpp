@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <functional>
 #include <map>
-#include <opencv2/imgproc.hpp>
 
 #include "host/build_config.hpp"
 #include "host/estimation/motion_prior.hpp"

@@ -155,7 +155,7 @@ class ThinobsNode {
       for (const std::string& topic : p_.sonar_topics) sonar_subs_.push_back(nh_.subscribe(topic, 100, &ThinobsNode::on_range, this));
     if (p_.config.mode == Mode::mono) {
       const boost::function<void(const ImageConstPtr&)> on_image = [this](const ImageConstPtr& m) { on_pair(m, nullptr); };
-      mono_sub_ = nh_.subscribe<Image>("cam0/image_raw", 2, on_image);
+      mono_sub_ = nh_.subscribe<Image>("cam0/image_raw", p_.queue_size, on_image);
     } else {
       left_sub_.subscribe(nh_, "cam0/image_raw", p_.queue_size);
       right_sub_.subscribe(nh_, "cam1/image_raw", p_.queue_size);
