@@ -178,13 +178,9 @@ static inline intV takes_crossing(intV d, intV e, int first) {
 }
 #endif
 
-// Its first work-item also clears the first hysteresis round's flag
-// (status->grew), which runs after it: one command fewer a view.
 __kernel void classify(__global const ushort* b0, __global const ushort* b1, int W, int H, int high_sq, int low_sq,
-                       __global uchar* level, __global uchar* mask, __global uchar* crossings,
-                       __global EdgeStatus* status) {
+                       __global uchar* level, __global uchar* mask, __global uchar* crossings) {
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
-  if (x0 == 0 && y == 0) status->grew = 0;
   if (x0 >= W || y >= H) return;
 #if PIXELS_PER_ITEM > 1
   if (x0 + PIXELS_PER_ITEM <= W) {
@@ -262,8 +258,10 @@ __kernel void boost_lines(__global const ushort* b0, __global const uchar* cross
 // on the host with the device type). Either way a pass floods tiles through
 // the candidates from what is marked in and around them, and passes repeat
 // until one adds none: the result is the set of candidates 8-connected to a
-// strong one, whatever the order of work. The last pass of a round of them
-// (last_pass) sets status->grew when it added a pixel: the host reads that.
+// strong one, whatever the order of work. A round of passes has a flag,
+// status->grew, that the host reads: its first pass clears it (clear_flag;
+// a kernel's store, not the host's write: tests/oclgrind/README.md) and its
+// last sets it when it added a pixel (set_flag).
 #if HYSTERESIS_SERIAL
 // CPUs: one work-item a TILE_W x TILE_H tile floods it alone with a stack,
 // from mask_in (every tile as the pass found it) into its own part of
@@ -282,10 +280,11 @@ static inline void push_if_candidate(__global const uchar* level, __global uchar
 }
 
 __kernel void hysteresis_pass(__global const uchar* level, __global const uchar* mask_in, int W, int H,
-                              __global uchar* mask_out, __global EdgeStatus* status, int last_pass, int first_pass,
-                              __global const int* dirty_in, __global int* dirty_out) {
+                              __global uchar* mask_out, __global EdgeStatus* status, int clear_flag, int set_flag,
+                              int first_pass, __global const int* dirty_in, __global int* dirty_out) {
   const int tiles_x = (W + TILE_W - 1) / TILE_W, tiles_y = (H + TILE_H - 1) / TILE_H;
   const int t = get_global_id(0);
+  if (clear_flag && t == 0) status->grew = 0;
   if (t >= tiles_x * tiles_y) return;
   const int tx = t % tiles_x, ty = t / tiles_x;
   const int x0 = tx * TILE_W, y0 = ty * TILE_H, x1 = min(W, x0 + TILE_W), y1 = min(H, y0 + TILE_H);
@@ -338,7 +337,7 @@ __kernel void hysteresis_pass(__global const uchar* level, __global const uchar*
       }
   }
   dirty_out[t] = added > 0;
-  if (added && last_pass) atomic_or((volatile __global int*)&status->grew, 1);
+  if (added && set_flag) atomic_or((volatile __global int*)&status->grew, 1);
 }
 #else
 // GPUs: a work-group a tile, a work-item a pixel, rounds in local memory
@@ -346,10 +345,11 @@ __kernel void hysteresis_pass(__global const uchar* level, __global const uchar*
 // found them) to mask_out, the host swapping the two between passes.
 __kernel __attribute__((reqd_work_group_size(TILE_W, TILE_H, 1)))
 void hysteresis_pass(__global const uchar* level, __global const uchar* mask_in, int W, int H,
-                     __global uchar* mask_out, __global EdgeStatus* status, int last_pass) {
+                     __global uchar* mask_out, __global EdgeStatus* status, int clear_flag, int set_flag) {
   __local uchar tile[TILE_H + 2][TILE_W + 2];
   __local int grew;
   const int lx = get_local_id(0), ly = get_local_id(1);
+  if (clear_flag && get_global_id(0) == 0 && get_global_id(1) == 0) status->grew = 0;
   const int x0 = get_group_id(0) * TILE_W - 1, y0 = get_group_id(1) * TILE_H - 1;
   for (int k = ly * TILE_W + lx; k < (TILE_W + 2) * (TILE_H + 2); k += TILE_W * TILE_H) {
     const int tx = k % (TILE_W + 2), ty = k / (TILE_W + 2), gx = x0 + tx, gy = y0 + ty;
@@ -381,7 +381,7 @@ void hysteresis_pass(__global const uchar* level, __global const uchar* mask_in,
   }
   if (inside) {
     mask_out[y * W + x] = mine;
-    if (mine != start && last_pass) atomic_or((volatile __global int*)&status->grew, 1);
+    if (mine != start && set_flag) atomic_or((volatile __global int*)&status->grew, 1);
   }
 }
 #endif

@@ -15,6 +15,7 @@ namespace {
 // to do (the serial kernel skips clean tiles), and a pass after a stable
 // one adds nothing, so the result is that of passes until stable.
 constexpr int kPassesPerRound = 3;
+static_assert(kPassesPerRound >= 2, "a round's first pass clears its flag, its last sets it: not one kernel");
 
 }  // namespace
 
@@ -62,7 +63,7 @@ void EdgeKernels::start(Queue& queue, DeviceMaps& maps, const cv::Mat1b& grey_in
   queue.write("write image", grey_.at_least(c, grey_kept_.total()), grey_kept_.total(), grey_kept_.data);
   blur(queue, plan, W, H, strips);
   queue.run_2d(classify_, W, H, b0_(), b1_(), W, H, plan.high_sq, plan.low_sq, level_.at_least(c, pixels),
-               map.mask.at_least(c, pixels), crossings_.at_least(c, pixels), status_.at_least(c, sizeof(EdgeStatus)));
+               map.mask.at_least(c, pixels), crossings_.at_least(c, pixels));
   if (plan.line_boost)
     queue.run_2d(boost_lines_, W, H, b0_(), crossings_(), W, H, plan.high_sq, plan.low_sq, plan.boost_floor_sq,
                  level_(), map.mask());
@@ -139,22 +140,20 @@ void EdgeKernels::blur(Queue& queue, const EdgePlan& plan, int W, int H, bool st
                b0_.at_least(c, pixels * 2), b1_.at_least(c, pixels * 2));
 }
 
-// One round from pass `first`, from and into map.mask; the first round's
-// flag was cleared by classify.
+// One round from pass `first`, from and into map.mask.
 void EdgeKernels::hysteresis_round(Queue& queue, int W, int H, DeviceMap& map, int first) {
   const cl::Context& c = p_.context;
   cl::Buffer& status = status_.at_least(c, sizeof(EdgeStatus));
-  static const int zero = 0;  // read by a non-blocking write after this returns
   const int tiles = ((W + p_.tile_w - 1) / p_.tile_w) * ((H + p_.tile_h - 1) / p_.tile_h);
   mask_scratch_.at_least(c, static_cast<std::size_t>(W) * static_cast<std::size_t>(H));
   if (p_.serial_hysteresis) dirty_[0].at_least(c, tiles * 4), dirty_[1].at_least(c, tiles * 4);
   for (int pass = first; pass < first + kPassesPerRound; ++pass) {
     const bool last = pass == first + kPassesPerRound - 1;
-    if (last && first > 0) queue.write("write hysteresis flag", status, 4, &zero, CL_FALSE, offsetof(EdgeStatus, grew));
     // From one buffer into the other, the enqueued kernel keeping its buffers through the swap.
-    Queue::set_args(hysteresis_.kernel, 0, level_(), map.mask(), W, H, mask_scratch_(), status, last ? 1 : 0);
+    Queue::set_args(hysteresis_.kernel, 0, level_(), map.mask(), W, H, mask_scratch_(), status, pass == first ? 1 : 0,
+                    last ? 1 : 0);
     if (p_.serial_hysteresis) {  // a work-group a tile, so that the cores share them out
-      Queue::set_args(hysteresis_.kernel, 7, pass == 0 ? 1 : 0, dirty_[pass % 2](), dirty_[1 - pass % 2]());
+      Queue::set_args(hysteresis_.kernel, 8, pass == 0 ? 1 : 0, dirty_[pass % 2](), dirty_[1 - pass % 2]());
       queue.queue().enqueueNDRangeKernel(hysteresis_.kernel, cl::NullRange, cl::NDRange(tiles), cl::NDRange(1), nullptr,
                                          queue.event(hysteresis_.name.c_str()));
     } else {

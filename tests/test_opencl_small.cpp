@@ -28,14 +28,14 @@ std::string name_of(opencl::KernelShape s) {
 }
 
 // A faint spiral, bright at its outer end only, so that linking runs its
-// length across tiles and back: both columns of the cpu shape's 256x64 tiles, most of the gpu shape's 19 x 9.
+// length across tiles and back: both rows and both columns of the cpu shape's 256x64 tiles, most of the gpu shape's 19 x 9.
 cv::Mat1b spiral_image(int w, int h) {
   cv::Mat1b img(h, w, uchar(100));
   std::vector<cv::Point> spiral;
   for (double a = 0; a < 3 * 2 * CV_PI; a += 0.01) {
     const double turns = a / (2 * CV_PI);
     spiral.emplace_back(w / 2 + static_cast<int>((3 + w / 7.0 * turns) * std::cos(a)),
-                        h / 2 + static_cast<int>((3 + h / 7.0 * turns) * std::sin(a)));
+                        h / 2 + static_cast<int>((3 + h / 6.0 * turns) * std::sin(a)));
   }
   const std::size_t bright = spiral.size() * 19 / 20;
   cv::polylines(img, std::vector<cv::Point>(spiral.begin(), spiral.begin() + bright + 1), false, cv::Scalar(130), 1);
@@ -123,8 +123,10 @@ TEST(OpenClOnSmallImages, TheSpiralIsLinkedAcrossTilesFromItsStrongEnd) {
   EdgeMap a;
   make_backend("ref")->edges(spiral_image(300, 72), edge_plan(with_thresholds(30, 2)), a);
   EXPECT_GT(static_cast<int>(a.edges.size()), 10 * a.strong) << a.strong << " strong, " << a.edges.size() << " in all";
-  int left_of_256 = 0, right_of_256 = 0;
-  for (const EdgePixel& e : a.edges) left_of_256 += e.x < 256, right_of_256 += e.x >= 256;
-  EXPECT_GT(left_of_256, 0);
-  EXPECT_GT(right_of_256, 0) << "the spiral does not reach the cpu shape's second column of tiles";
+  int in_row[2] = {}, in_column[2] = {};  // edges in each row and column of the cpu shape's 256x64 tiles
+  for (const EdgePixel& e : a.edges) ++in_row[e.y >= 64], ++in_column[e.x >= 256];
+  for (int k : {0, 1}) {
+    EXPECT_GT(in_row[k], 0) << "no edge in the cpu shape's tile row " << k;
+    EXPECT_GT(in_column[k], 0) << "no edge in the cpu shape's tile column " << k;
+  }
 }
