@@ -47,6 +47,12 @@ constexpr const char* kProfileVariable = "THINOBS_OPENCL_PROFILE";
 // number, at least 1): the device's maximum or 128, whichever is less, by default.
 constexpr const char* kWorkGroupVariable = "THINOBS_OPENCL_WORK_GROUP";
 
+// For the rounding test only: N > 0 builds the kernels as for a device that
+// rounds division and square root N ulp off and flushes denormals
+// (stages/formulas.h's ROUNDING_ULPS), so that they divide in integers
+// (SOFT_DIVIDE_SQRT) as on such a device: tests/test_opencl_rounding.cpp.
+constexpr const char* kRoundingVariable = "THINOBS_OPENCL_ROUNDING_ULPS";
+
 // Device time of each kernel and each transfer, summed since the backend was
 // made: empty unless it is an OpenCL backend made with profiling on.
 struct DeviceTime {

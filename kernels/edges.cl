@@ -447,7 +447,7 @@ static inline ALWAYS_INLINE void list_edge(__global const ushort* b0, __global c
   e.sy = (float)y + dy;
   e.gx = (float)((int)b0[right] - (int)b0[left]) * per_level;
   e.gy = (float)((int)b0[down + x] - (int)b0[up + x]) * per_level;
-  e.magnitude = sqrt(e.gx * e.gx + e.gy * e.gy);
+  e.magnitude = THINOBS_SQRT(e.gx * e.gx + e.gy * e.gy);
   index[row + x] = n;
   edges[n] = e;
 }

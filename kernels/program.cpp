@@ -19,16 +19,21 @@ constexpr std::pair<int, int> kTiles[] = {{16, 16}, {16, 8}, {16, 4}, {8, 4}, {4
 // of many registers only in smaller groups, or slowly.
 constexpr std::size_t kMaxGpuWorkGroup = 128;
 
+// An environment variable's whole number (at least `least`), or `unset`.
+long whole_number_from(const char* variable, long least, long unset, const char* of_what) {
+  const char* env = std::getenv(variable);
+  if (!env || !*env) return unset;
+  char* end = nullptr;
+  const long v = std::strtol(env, &end, 10);
+  if (*end || v < least)
+    throw std::runtime_error(std::string(variable) + "=" + env + ": not a whole number of " + of_what + ", at least " +
+                             std::to_string(least));
+  return v;
+}
+
 std::size_t gpu_work_group(const DeviceInfo& d) {
-  std::size_t most = kMaxGpuWorkGroup;
-  if (const char* env = std::getenv(kWorkGroupVariable); env && *env) {
-    char* end = nullptr;
-    const long v = std::strtol(env, &end, 10);
-    if (*end || v < 1)
-      throw std::runtime_error(std::string(kWorkGroupVariable) + "=" + env + ": not a whole number of work-items, at least 1");
-    most = static_cast<std::size_t>(v);
-  }
-  return std::min(d.max_work_group, most);
+  return std::min(d.max_work_group, static_cast<std::size_t>(whole_number_from(
+                                        kWorkGroupVariable, 1, static_cast<long>(kMaxGpuWorkGroup), "work-items")));
 }
 
 // Does a hysteresis tile (a work-group a tile) fit what the device reports
@@ -65,6 +70,7 @@ std::unique_ptr<Program> build(const DeviceInfo& device, KernelShape shape) {
   p->device = device;
   p->serial_hysteresis = cpu;
   p->context = cl::Context(device.device);
+  p->rounding_ulps = static_cast<int>(whole_number_from(kRoundingVariable, 0, 0, "ulps"));
   const std::size_t gpu_group = cpu ? 0 : gpu_work_group(device);
   choose_launch_shapes(*p, cpu, shape == KernelShape::cpu_narrow, gpu_group);
   // A CPU: a work-item a tile, its stack of TILE_W * TILE_H ushorts (32 KB)
@@ -96,8 +102,13 @@ std::string build_options(const Program& p) {
                   " -DMAX_BLUR_RADIUS=" + std::to_string(Program::kMaxBlurRadius) +
                   " -DHYSTERESIS_SERIAL=" + std::to_string(p.serial_hysteresis ? 1 : 0) +
                   " -DTILE_W=" + std::to_string(p.tile_w) + " -DTILE_H=" + std::to_string(p.tile_h);
-  // Division and square root as the host rounds them: the same bits as ref/.
-  if (p.device.correctly_rounded) o += " -cl-fp32-correctly-rounded-divide-sqrt";
+  // Division and square root as the host rounds them, for ref/'s bits: the
+  // device's own where it rounds them correctly, else the kernels' integer
+  // ones (stages/formulas.h). The rounding test makes the device's own
+  // round off and flush denormals.
+  if (p.rounding_ulps > 0) o += " -DROUNDING_ULPS=" + std::to_string(p.rounding_ulps) + " -cl-denorms-are-zero";
+  if (p.device.correctly_rounded && p.rounding_ulps == 0) o += " -cl-fp32-correctly-rounded-divide-sqrt";
+  else o += " -DSOFT_DIVIDE_SQRT=1";
   return o;
 }
 

@@ -20,6 +20,7 @@ struct Program {
   cl::Context context;
   cl::Program program;
   std::string options;  // the build options it was built with
+  int rounding_ulps = 0;                 // $THINOBS_OPENCL_ROUNDING_ULPS (stages/formulas.h's ROUNDING_ULPS)
   int tile_w = 1, tile_h = 1;            // hysteresis tiles (a work-item or a work-group each)
   int pixels_per_item = 1;               // of a row, a vector of them, in the per-pixel kernels
   std::size_t local_x = 1, local_y = 1;  // work-group of the per-pixel kernels

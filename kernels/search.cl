@@ -164,6 +164,6 @@ __kernel void search_segments(__global const int* index, __global const uint* bi
   SearchResult out;
   out.count = (int)s.n;
   out.mean_t = out.count > 0 ? s.mean : 0.0f;
-  out.variance = out.count > 0 ? s.m2 / s.n : 0.0f;
+  out.variance = out.count > 0 ? THINOBS_DIV(s.m2, s.n) : 0.0f;
   results[i] = out;
 }

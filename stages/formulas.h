@@ -13,14 +13,16 @@
 
 #ifdef __cplusplus
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 static_assert(sizeof(long) == 8, "OpenCL C's long is 64 bits: the host's must be too");
-#define THINOBS_SQRT sqrt
-#define THINOBS_FABS fabs
+#define THINOBS_DEVICE_SQRT(x) sqrt(x)
+#define THINOBS_DEVICE_DIV(a, b) ((a) / (b))
 #define THINOBS_GENERIC template <class Real>
 #define THINOBS_MASK auto
 #define THINOBS_PICK(c, a, b) pick(c, a, b)
 namespace thinobs::formulas {
-using std::fabs;  // with xsimd's, found by argument for lanes
+using std::abs;  // of ints
 using std::floor;
 using std::sqrt;
 inline float pick(bool c, float a, float b) { return c ? a : b; }
@@ -28,14 +30,94 @@ template <class Mask, class Batch>  // xsimd lanes: their select, found by argum
 Batch pick(const Mask& c, const Batch& a, const Batch& b) {
   return select(c, a, b);
 }
+inline unsigned int float_bits(float f) {
+  unsigned int u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+inline float bits_float(unsigned int u) {
+  float f;
+  std::memcpy(&f, &u, sizeof f);
+  return f;
+}
 #else
 #pragma OPENCL FP_CONTRACT OFF
-#define THINOBS_SQRT sqrt
-#define THINOBS_FABS fabs
+/* The device's own division and square root. Built with ROUNDING_ULPS =
+ * N > 0 ($THINOBS_OPENCL_ROUNDING_ULPS, a test's knob) they stand for a
+ * device that rounds them N ulp off the correct result, up or down by a bit
+ * of it, and flushes denormals: what OpenCL 1.2 allows (3 ulp for sqrt, 2.5
+ * for division) and more. */
+#if defined(ROUNDING_ULPS) && ROUNDING_ULPS > 0
+static inline float rounded_off(float v) {
+  if (v == 0.0f || !isfinite(v)) return v;
+  const float toward = (as_uint(v) >> 4) & 1u ? INFINITY : -INFINITY;
+  for (int k = 0; k < ROUNDING_ULPS; ++k) v = nextafter(v, toward);
+  return v;
+}
+#define THINOBS_DEVICE_SQRT(x) rounded_off(sqrt(x))
+#define THINOBS_DEVICE_DIV(a, b) rounded_off((a) / (b))
+#else
+#define THINOBS_DEVICE_SQRT(x) sqrt(x)
+#define THINOBS_DEVICE_DIV(a, b) ((a) / (b))
+#endif
 #define THINOBS_GENERIC
 #define THINOBS_MASK int
 #define THINOBS_PICK(c, a, b) ((c) ? (a) : (b))
 #define Real float
+static inline unsigned int float_bits(float f) { return as_uint(f); }
+static inline float bits_float(unsigned int u) { return as_float(u); }
+#endif
+
+/* Division and square root correctly rounded (to nearest, ties to even) in
+ * integer arithmetic, whatever the device's own: what the kernels use where
+ * the device does not report CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT
+ * (SOFT_DIVIDE_SQRT), so that they still give the host's bits. Normal
+ * operands and results; zeros, denormals, infinities, NaNs and negative
+ * roots take the device's own (in the stages: a zero numerator, exact
+ * anywhere, or a quotient that is not used). tests/test_rounded_arithmetic.cpp
+ * checks both against the host's IEEE operations. */
+static inline float divide_exactly_rounded(float a, float b) {
+  const unsigned int ua = float_bits(a), ub = float_bits(b);
+  const int ea = (int)((ua >> 23) & 0xffu), eb = (int)((ub >> 23) & 0xffu);
+  if (ea == 0 || eb == 0 || ea == 255 || eb == 255) return THINOBS_DEVICE_DIV(a, b);
+  const unsigned long ma = (ua & 0x7fffffu) | 0x800000u, mb = (ub & 0x7fffffu) | 0x800000u;
+  /* ma / mb in (1/2, 2) to 25 or 26 bits, the rest as a remainder */
+  const unsigned long n = ma << 25, q = n / mb;
+  const int extra = q >= (1ul << 25) ? 2 : 1; /* bits past the 24 kept */
+  const unsigned long rest = q & ((1ul << extra) - 1ul), halfway = 1ul << (extra - 1);
+  unsigned long m = q >> extra;
+  int e = ea - eb + 125 + extra;
+  if (rest > halfway || (rest == halfway && (n != q * mb || (m & 1ul)))) ++m;
+  if (m == (1ul << 24)) m >>= 1, ++e;
+  if (e <= 0 || e >= 255) return THINOBS_DEVICE_DIV(a, b); /* the quotient under- or overflows */
+  return bits_float(((ua ^ ub) & 0x80000000u) | ((unsigned int)e << 23) | ((unsigned int)m & 0x7fffffu));
+}
+static inline float sqrt_exactly_rounded(float x) {
+  const unsigned int ux = float_bits(x);
+  const int ex = (int)(ux >> 23); /* with the sign: a negative x is the device's */
+  if (ex == 0 || ex >= 255) return THINOBS_DEVICE_SQRT(x);
+  const unsigned long mx = (ux & 0x7fffffu) | 0x800000u;
+  /* x = n 2^(2p) with n of 49 or 50 bits: its root s has 25 bits, 24 and a rounding bit */
+  const int odd = (ex - 150) & 1;
+  const unsigned long n = mx << (odd ? 25 : 26);
+  const int p = odd ? (ex - 151) / 2 - 12 : (ex - 150) / 2 - 13;
+  unsigned long s = (unsigned long)THINOBS_DEVICE_SQRT((float)n); /* a few units off */
+  while (s * s > n) --s;
+  while ((s + 1ul) * (s + 1ul) <= n) ++s;
+  unsigned long m = s >> 1;
+  int e = p + 151;
+  if ((s & 1ul) && (s * s != n || (m & 1ul))) ++m;
+  if (m == (1ul << 24)) m >>= 1, ++e;
+  return bits_float(((unsigned int)e << 23) | ((unsigned int)m & 0x7fffffu));
+}
+
+/* Every division and square root of the stages. */
+#if !defined(__cplusplus) && defined(SOFT_DIVIDE_SQRT) && SOFT_DIVIDE_SQRT
+#define THINOBS_SQRT(x) sqrt_exactly_rounded(x)
+#define THINOBS_DIV(a, b) divide_exactly_rounded((a), (b))
+#else
+#define THINOBS_SQRT(x) THINOBS_DEVICE_SQRT(x)
+#define THINOBS_DIV(a, b) THINOBS_DEVICE_DIV(a, b)
 #endif
 
 /* The distance transform's "no edge near enough in this column": large, yet
@@ -44,18 +126,21 @@ Batch pick(const Mask& c, const Batch& a, const Batch& b) {
 
 /* Where the DoG's zero line crosses one axis near a crossing pixel: linear
  * interpolation towards the neighbour of the other sign (zero counts as
- * positive), the nearer one when both are. *found = 0 when neither is. */
+ * positive), the nearer one when both are: the one of the larger DoG step,
+ * told in integers (a device's division could tip the comparison of the
+ * quotients). *found = 0 when neither is. */
 static inline float axis_crossing(int dog, int before, int after, int* found) {
   const int positive = dog >= 0;
   float best = 0.0f;
   *found = 0;
   if ((after >= 0) != positive) {
-    best = (float)dog / (float)(dog - after);
+    best = THINOBS_DIV((float)dog, (float)(dog - after));
     *found = 1;
   }
   if ((before >= 0) != positive) {
-    const float t = -(float)dog / (float)(dog - before);
-    if (!*found || THINOBS_FABS(t) < THINOBS_FABS(best)) best = t;
+    const float t = THINOBS_DIV(-(float)dog, (float)(dog - before));
+    /* |t| < |best|, exactly: a zero dog gives 0 either way */
+    if (!*found || (dog != 0 && abs(dog - before) > abs(dog - after))) best = t;
     *found = 1;
   }
   return best;
@@ -71,8 +156,8 @@ static inline void subpixel_offset(int dog, int left, int right, int up, int dow
   if (on_x && on_y) {
     const float d2 = ox * ox + oy * oy;
     if (d2 > 0.0f) {
-      *dx = ox * oy * oy / d2;
-      *dy = ox * ox * oy / d2;
+      *dx = THINOBS_DIV(ox * oy * oy, d2);
+      *dy = THINOBS_DIV(ox * ox * oy, d2);
     }
   }
 }
@@ -93,8 +178,8 @@ static inline void subpixel_offset(int dog, int left, int right, int up, int dow
 
 static inline void line_direction(int gx, int gy, float* nx, float* ny) {
   const float m = THINOBS_SQRT((float)(gx * gx + gy * gy));
-  *nx = (float)gx / m;
-  *ny = (float)gy / m;
+  *nx = THINOBS_DIV((float)gx, m);
+  *ny = THINOBS_DIV((float)gy, m);
 }
 
 /* Whether a sqrt(M) <= q, exactly (a and q whole, M >= 0). */
@@ -142,16 +227,20 @@ static inline int line_partners(int gx, int gy, int qgx, int qgy) {
 #define THINOBS_PARALLEL_COS 0.1f
 
 /* Where a candidate edge (its crossing s, its gradient g) lies along the line
- * origin + t * dir: where the line crosses the edge. */
+ * origin + t * dir: where the line crosses the edge. Which of the two is
+ * decided without a division or square root (dir.g against the cosine times
+ * |g|, squared), so that every device decides alike. */
 THINOBS_GENERIC static inline Real position_on_line(Real origin_x, Real origin_y, Real dir_x, Real dir_y, Real sx,
                                                     Real sy, Real gx, Real gy) {
   const Real ox = sx - origin_x, oy = sy - origin_y;
-  const Real m = THINOBS_SQRT(gx * gx + gy * gy);
+  const Real m2 = gx * gx + gy * gy;
+  const Real m = THINOBS_SQRT(m2);
   const Real along = ox * dir_x + oy * dir_y;
-  const Real nx = gx / m, ny = gy / m; /* not finite when m is 0: not picked then */
-  const Real cos = dir_x * nx + dir_y * ny;
-  const Real crossing = (ox * nx + oy * ny) / cos;
-  return THINOBS_PICK((m > 0.0f) && !(THINOBS_FABS(cos) < THINOBS_PARALLEL_COS), crossing, along);
+  const Real nx = THINOBS_DIV(gx, m), ny = THINOBS_DIV(gy, m); /* not finite when m is 0: not picked then */
+  const Real crossing = THINOBS_DIV(ox * nx + oy * ny, dir_x * nx + dir_y * ny);
+  const Real across = dir_x * gx + dir_y * gy;
+  return THINOBS_PICK((m2 > 0.0f) && !(across * across < THINOBS_PARALLEL_COS * THINOBS_PARALLEL_COS * m2), crossing,
+                      along);
 }
 
 /* The search's candidate check: gradient magnitudes within a factor whose
@@ -170,7 +259,7 @@ THINOBS_GENERIC static inline THINOBS_MASK gradients_match(Real qgx, Real qgy, R
 THINOBS_GENERIC static inline void summary_add(Real* n, Real* mean, Real* m2, Real t) {
   *n += 1.0f;
   const Real d = t - *mean;
-  *mean += d / *n;
+  *mean += THINOBS_DIV(d, *n);
   *m2 += d * (t - *mean);
 }
 
@@ -206,9 +295,12 @@ inline bool line_flank(int x, int y, int W, int H, Crossing crossing, Gradient g
 #endif
 #ifndef __cplusplus
 #undef Real
+#else
+#undef THINOBS_SQRT /* the kernels' too */
+#undef THINOBS_DIV
+#undef THINOBS_DEVICE_SQRT
+#undef THINOBS_DEVICE_DIV
 #endif
-#undef THINOBS_SQRT
-#undef THINOBS_FABS
 #undef THINOBS_GENERIC
 #undef THINOBS_MASK
 #undef THINOBS_PICK

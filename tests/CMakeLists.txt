@@ -25,6 +25,7 @@ add_executable(thinobs_tests
   test_config.cpp
   test_detector.cpp
   test_simd.cpp
+  test_rounded_arithmetic.cpp
   test_backend_equivalence.cpp
   test_allocations.cpp
   test_results.cpp
@@ -33,7 +34,8 @@ add_executable(thinobs_tests
   test_environment.cpp
 )
 if(THINOBS_OPENCL_BUILT)
-  target_sources(thinobs_tests PRIVATE test_opencl.cpp test_opencl_small.cpp test_kernel_targets.cpp)
+  target_sources(thinobs_tests PRIVATE test_opencl.cpp test_opencl_small.cpp test_opencl_rounding.cpp
+                                       test_kernel_targets.cpp)
   # The kernels compiled for GPU targets (SPIR, PTX, GCN) by clang, which setup installs for the tests.
   find_program(THINOBS_KERNEL_CLANG NAMES clang-14 clang-15 clang DOC "clang that compiles the kernels for GPU targets")
   if(NOT THINOBS_KERNEL_CLANG)
@@ -92,6 +94,19 @@ if(THINOBS_SANITIZE)
     PROPERTIES ENVIRONMENT "ASAN_OPTIONS=alloc_dealloc_mismatch=0" LABELS sanitize TIMEOUT 900)
 else()
   gtest_discover_tests(thinobs_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endif()
+
+# The kernels built as for a device that rounds division and square root 3
+# ulp off (test_opencl_rounding.cpp, skipped without the variable): ref/'s
+# decisions and alarms, its values within docs/OPENCL.md's bounds.
+if(THINOBS_OPENCL_BUILT)
+  set(rounding_environment "THINOBS_OPENCL_ROUNDING_ULPS=3")
+  if(THINOBS_SANITIZE)
+    list(APPEND rounding_environment "ASAN_OPTIONS=alloc_dealloc_mismatch=0")
+  endif()
+  add_test(NAME opencl_rounded_off_3_ulps COMMAND thinobs_tests --gtest_filter=OpenClRoundedOff.*)
+  set_tests_properties(opencl_rounded_off_3_ulps PROPERTIES ENVIRONMENT "${rounding_environment}" TIMEOUT 900
+                       FAIL_REGULAR_EXPRESSION "SKIPPED")
 endif()
 
 add_test(NAME cli_help COMMAND thinobs_cli --help)
