@@ -112,6 +112,7 @@ add_library(thinobs
   host/pipeline/config.cpp
   host/pipeline/backends.cpp
   stages/stages.cpp
+  stages/timeline.cpp
   ref/edges.cpp
   ref/distance.cpp
   ref/search.cpp

@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 
 #include "bench/frames.hpp"
+#include "bench/timeline.hpp"
 #include "host/build_config.hpp"
 #include "host/estimation/gyro_bias.hpp"
 #include "host/pipeline/detector.hpp"
@@ -26,6 +28,26 @@ std::vector<DeviceTime> device_times(const Backend& backend) {
   (void)backend;
   return {};
 #endif
+}
+
+// A timeline of a few more frames (bench/timeline.hpp): the device's busy
+// share as counters and, with $THINOBS_BENCH_TIMELINE naming a folder, the
+// trace and its picture there (timeline_WxH_stereo.json and .png).
+template <class Step>
+void timeline_of_frames(const Step& step, std::size_t frames, benchmark::State& state) {
+  timeline::start();
+  for (std::size_t k = 1; k < std::min<std::size_t>(frames, 4); ++k) step(k);
+  const std::vector<timeline::Span> spans = timeline::stop();
+  const bench::DeviceShare share = bench::device_share(spans);
+  state.counters["cl_busy_pct"] = share.frame_ms > 0 ? 100 * share.busy_ms / share.frame_ms : 0;
+  state.counters["cl_idle_ms"] = share.frame_ms - share.busy_ms;
+  const char* folder = std::getenv("THINOBS_BENCH_TIMELINE");
+  if (!folder || !*folder) return;
+  const std::string name = "timeline_" + std::to_string(state.range(0)) + "x" + std::to_string(state.range(1)) +
+                           (state.range(2) ? "_mono" : "_stereo");
+  std::filesystem::create_directories(folder);
+  bench::write_trace(spans, std::filesystem::path(folder) / (name + ".json"));
+  bench::draw_timeline(spans, std::filesystem::path(folder) / (name + ".png"));
 }
 
 // The whole detector on one backend, in its steady state: after a first pass
@@ -100,6 +122,7 @@ void BM_Detector(benchmark::State& state, const std::string& backend, bool profi
     std::replace(name.begin(), name.end(), ' ', '_');
     state.counters[name] = (d.ms - before) / n;
   }
+  if (profile) timeline_of_frames(step, frames.size(), state);
   // The process's peak so far (rendering included): run one size alone for its own peak.
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -116,6 +139,7 @@ BENCHMARK_CAPTURE(BM_Detector, opencl_profiled, std::string("opencl"), true)
     ->ArgNames({"w", "h", "mono"})
     ->Args({640, 480, 0})
     ->Args({1280, 720, 0})
+    ->Args({640, 480, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstring>
+
+#include "stages/timeline.hpp"
 
 namespace thinobs::opencl {
 
@@ -30,14 +33,23 @@ cl::Event* Queue::event(const char* what) {
 }
 
 void Queue::settle() {
+  // On a timeline being recorded, the device's clock moved onto the host's:
+  // the last command (the stage's blocking read) ended just now.
+  const bool on_timeline = timeline::recording() && !pending_.empty();
+  const auto now = timeline::Clock::now();
+  const cl_ulong last_end = on_timeline ? pending_.back().second.getProfilingInfo<CL_PROFILING_COMMAND_END>() : 0;
+  const auto host_time = [&](cl_ulong device_ns) {
+    return now - std::chrono::duration_cast<timeline::Clock::duration>(std::chrono::nanoseconds(last_end - device_ns));
+  };
   for (auto& entry : pending_) {
     const auto& what = entry.first;  // a plain name: C++17 lambdas cannot capture a structured binding
     auto& e = entry.second;
-    const double ms = 1e-6 * static_cast<double>(e.getProfilingInfo<CL_PROFILING_COMMAND_END>() -
-                                                 e.getProfilingInfo<CL_PROFILING_COMMAND_START>());
+    const cl_ulong start = e.getProfilingInfo<CL_PROFILING_COMMAND_START>(),
+                   end = e.getProfilingInfo<CL_PROFILING_COMMAND_END>();
     auto t = std::find_if(times_.begin(), times_.end(), [&](const DeviceTime& d) { return d.what == what; });
     if (t == times_.end()) t = times_.insert(times_.end(), DeviceTime{what, 0, 0.0});
-    t->commands += 1, t->ms += ms;
+    t->commands += 1, t->ms += 1e-6 * static_cast<double>(end - start);
+    if (on_timeline) timeline::record("device", what.c_str(), host_time(start), host_time(end));
   }
   pending_.clear();
 }

@@ -13,6 +13,7 @@
 #include "equivalence.hpp"
 #include "kernels/backend.hpp"
 #include "kernels/program.hpp"
+#include "stages/timeline.hpp"
 
 using namespace thinobs;
 using namespace thinobs::test;
@@ -328,4 +329,50 @@ TEST(OpenCl, AnEmptyImageGivesEmptyOutputs) {
   DistanceField d;
   cl->distance(e, {}, d);
   EXPECT_EQ(d.nearest.total(), 0u);
+}
+
+TEST(OpenCl, TheTimelineHoldsEachFramesStepsAndItsDeviceCommandsInsideIt) {
+  // stages/timeline.hpp, as the bench records it: the device's commands
+  // moved onto the host's clock fall inside the frames they ran in.
+  const Sequence seq = Sequence::open(generated("cable", 30));
+  DetectorConfig config;
+  config.backend = "opencl";
+  setenv(kProfileVariable, "1", 1);
+  Detector det(config, seq.geometry());
+  unsetenv(kProfileVariable);
+  ASSERT_EQ(det.backend().name(), "opencl");
+  FrameResult r;
+  const auto process = [&](std::size_t i) {
+    const auto frame = seq.load(i);
+    ASSERT_TRUE(frame) << "frame " << i;
+    StereoInput in;
+    in.t = frame->t, in.left = frame->left, in.right = frame->right;
+    det.process(in, r);
+  };
+  process(0);
+  timeline::record("host", "not recorded", timeline::Clock::now(), timeline::Clock::now());
+  timeline::start();
+  for (std::size_t i = 1; i < 4; ++i) process(i);
+  const std::vector<timeline::Span> spans = timeline::stop();
+  std::vector<timeline::Span> frames;
+  int steps = 0, commands = 0;
+  for (const timeline::Span& s : spans) {
+    EXPECT_NE(s.what, "not recorded");
+    EXPECT_LE(s.begin, s.end) << s.what;
+    if (s.lane == "frame") frames.push_back(s);
+    steps += s.lane == "host", commands += s.lane == "device";
+  }
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_GE(steps, 3 * 8);  // edges of both views, distance, tracking, propagation, temporal, stereo, labelling
+  EXPECT_GE(commands, 3 * 20);
+  // The clocks are joined at each stage's last read, which returns after the
+  // device finished it: every command lies inside a frame (a millisecond's slack).
+  const auto slack = std::chrono::milliseconds(1);
+  for (const timeline::Span& s : spans) {
+    if (s.lane == "frame") continue;
+    const bool inside = std::any_of(frames.begin(), frames.end(), [&](const timeline::Span& f) {
+      return s.begin >= f.begin - slack && s.end <= f.end + slack;
+    });
+    EXPECT_TRUE(inside) << s.lane << " " << s.what;
+  }
 }

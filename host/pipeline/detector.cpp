@@ -1,6 +1,7 @@
 #include "host/pipeline/detector.hpp"
 #include "host/estimation/image_noise.hpp"
 #include "host/pipeline/config.hpp"
+#include "stages/timeline.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,13 @@ namespace {
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// A host step's time since t0, also a span of a timeline being recorded.
+double step_ms(const char* step, std::chrono::steady_clock::time_point t0) {
+  const auto now = std::chrono::steady_clock::now();
+  timeline::record("host", step, t0, now);
+  return std::chrono::duration<double, std::milli>(now - t0).count();
 }
 
 // An edge only fixes its position across itself: along a search line at an
@@ -434,12 +442,12 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   auto t0 = std::chrono::steady_clock::now();
   const Step step = track_step(frame, r);
   r.T_new_previous = step.T;
-  r.ms.tracking = ms_since(t0);
+  r.ms.tracking = step_ms("tracking", t0);
 
   // 3. Propagation: each previous edge's depth moves to the new edge it lands on.
   t0 = std::chrono::steady_clock::now();
   if (step.propagate) propagate_depths(step.T, edges, state_);
-  r.ms.mapping = ms_since(t0);
+  r.ms.mapping = step_ms("propagation", t0);
 
   // 4. Temporal: epipolar search into earlier frames, fused by EKF. Without
   // tracking, stereo restarts the map from the right view; mono has only
@@ -450,7 +458,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
     make_baselines(step, T_new_start);
     temporal_update(baselines_, edges, state_);
   }
-  r.ms.temporal = ms_since(t0);
+  r.ms.temporal = step_ms("temporal search", t0);
 
   // 5. Stereo: search the right view, fuse by EKF.
   if (config_.mode == Mode::stereo) stereo_step(frame, edges, r);
@@ -459,20 +467,21 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
   // 6. Labelling and alarms.
   t0 = std::chrono::steady_clock::now();
   label_and_alarm(frame, edges, r);
-  r.ms.labelling = ms_since(t0);
+  r.ms.labelling = step_ms("labelling", t0);
 
   remember(frame, edges, T_new_start, step);
   r.edges = std::move(edges);
   r.ms.total = ms_since(start);
+  timeline::record("frame", "frame", start, std::chrono::steady_clock::now());
 }
 
 void Detector::stereo_step(const StereoInput& frame, std::vector<DetectedEdge>& edges, FrameResult& r) {
   auto t0 = std::chrono::steady_clock::now();
   backend_->finish_edges(right_edges_);
-  r.ms.edges += ms_since(t0);
+  r.ms.edges += step_ms("right edges, finish", t0);
   t0 = std::chrono::steady_clock::now();
   stereo_update(frame.left, frame.right, right_edges_, edges, state_, r);
-  r.ms.stereo = ms_since(t0);
+  r.ms.stereo = step_ms("stereo search", t0);
 }
 
 // A frozen camera repeats its last image while the robot moves: nothing in
@@ -518,16 +527,16 @@ void Detector::extract_edges(const StereoInput& frame, FrameResult& r) {
   }
   threshold_.update(static_cast<int>(left_edges_.edges.size()));
   if (r.blind == Blindness::none && static_cast<int>(left_edges_.edges.size()) < min_edges_) r.blind = Blindness::few_edges;
-  r.ms.edges = ms_since(t0);
+  r.ms.edges = step_ms("left edges", t0);
   t0 = std::chrono::steady_clock::now();
   // The field is read no farther than the tracker's search radius and the propagation's match distance.
   const DistanceParams reach{static_cast<int>(std::ceil(std::max(config_.tracker.search_radius_px, config_.propagate_match_px)))};
   backend_->distance(left_edges_, reach, field_);
-  r.ms.distance = ms_since(t0);
+  r.ms.distance = step_ms("distance", t0);
   if (config_.mode == Mode::stereo) {  // the left's thresholds
     t0 = std::chrono::steady_clock::now();
     backend_->start_edges(frame.right, plan, right_edges_);
-    r.ms.edges += ms_since(t0);
+    r.ms.edges += step_ms("right edges, start", t0);
   }
 }
 
