@@ -97,8 +97,8 @@ else()
 endif()
 
 # The kernels built as for a device that rounds division and square root 3
-# ulp off (test_opencl_rounding.cpp, skipped without the variable): ref/'s
-# decisions and alarms, its values within docs/OPENCL.md's bounds.
+# ulp off (test_opencl_rounding.cpp, skipped without the variable): they
+# divide in integers there, and stages and detector give ref/'s bits.
 if(THINOBS_OPENCL_BUILT)
   set(rounding_environment "THINOBS_OPENCL_ROUNDING_ULPS=3")
   if(THINOBS_SANITIZE)
@@ -200,16 +200,12 @@ if(THINOBS_OPENCL_BUILT AND NOT THINOBS_SANITIZE)
 endif()
 
 # ROS 1 builds: thinobs bag export and import give the sequence back; the
-# node on a bag played at its rate gives thinobs run's alarms, dropping no
-# frame (alone: a frame's time is what it measures). Without OpenMP the
-# detector takes about 50 ms a 640x480 frame on one core, the whole of a
-# 20 Hz frame's time: that build plays the bag at half its rate.
+# node on a bag played at half its rate gives thinobs run's alarms, dropping
+# no frame. Half: whether the node keeps up at the bag's own rate is a
+# timing, measured in docs/ROS.md rather than asserted (a 2-core machine's
+# slow frame took it past two frames' time); alone all the same.
 if(THINOBS_ROS_BUILT)
-  if(THINOBS_OPENMP_BUILT)
-    set(ros_play_rate 1)
-  else()
-    set(ros_play_rate 0.5)
-  endif()
+  set(ros_play_rate 0.5)
   thinobs_script_test(bag_export_then_import_gives_the_sequence_back ros/test_bag.sh
                       "bag round trip: .* same vision alarms; the EuRoC excerpt's bag .* runs as the excerpt" 600
                       $<TARGET_FILE:thinobs_cli> ${CMAKE_BINARY_DIR}/test-tmp/bag ${CMAKE_CURRENT_SOURCE_DIR}/data/euroc-v1-01-excerpt)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# thinobs_ros on bags played at their rate (tools/scripts/ros_replay.sh:
+# thinobs_ros on bags played at rosbag play's RATE (tools/scripts/ros_replay.sh:
 # roscore on a free port, the node by roslaunch, rosbag play and record), for
 # a scene of vision alarms and one of sonar alarms, with the cameras from a
 # calibration file and from camera_info; and the EuRoC excerpt's bag through
@@ -7,7 +7,7 @@
 # `thinobs run`'s alarm column frame for frame, each /thinobs/obstacles cloud
 # has the run's n_obstacle_edges points at the frame's stamp, and no frame is dropped.
 # Usage: test_node.sh THINOBS ROS_PACKAGES WORK_DIR RATE EUROC_EXCERPT  (ROS_PACKAGES: the
-#   build's ros/ folder; RATE: rosbag play's, 1 but where the detector runs on one core)
+#   build's ros/ folder; RATE: rosbag play's, 0.5 from CMake)
 set -euo pipefail
 thinobs=$1 work=$3 euroc=$5
 export ROS_PACKAGES=$2 RATE=$4
