@@ -32,7 +32,7 @@ std::vector<DeviceTime> device_times(const Backend& backend) {
 
 // A timeline of a few more frames (bench/timeline.hpp): the device's busy
 // share as counters and, with $THINOBS_BENCH_TIMELINE naming a folder, the
-// trace and its picture there (timeline_WxH_stereo.json and .png).
+// trace, its picture and its steps there (timeline_WxH_stereo.json, .png, .csv).
 template <class Step>
 void timeline_of_frames(const Step& step, std::size_t frames, benchmark::State& state) {
   timeline::start();
@@ -48,6 +48,7 @@ void timeline_of_frames(const Step& step, std::size_t frames, benchmark::State& 
   std::filesystem::create_directories(folder);
   bench::write_trace(spans, std::filesystem::path(folder) / (name + ".json"));
   bench::draw_timeline(spans, std::filesystem::path(folder) / (name + ".png"));
+  bench::write_step_table(spans, std::filesystem::path(folder) / (name + ".csv"));
 }
 
 // The whole detector on one backend, in its steady state: after a first pass

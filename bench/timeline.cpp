@@ -27,6 +27,15 @@ timeline::Clock::time_point first_begin(const std::vector<Span>& spans) {
 // Lanes in a fixed order: the frames, the host's steps, the device's commands.
 int lane_row(const std::string& lane) { return lane == "frame" ? 0 : lane == "host" ? 1 : 2; }
 
+// The device's busy time inside a span: the in-order queue runs one command
+// at a time, so their parts inside it add up.
+double busy_ms_in(const std::vector<Span>& spans, const Span& within) {
+  double ms = 0;
+  for (const Span& d : spans)
+    if (d.lane == "device") ms += std::max(0.0, ms_between(std::max(d.begin, within.begin), std::min(d.end, within.end)));
+  return ms;
+}
+
 }  // namespace
 
 DeviceShare device_share(const std::vector<Span>& spans) {
@@ -35,12 +44,26 @@ DeviceShare device_share(const std::vector<Span>& spans) {
     if (f.lane != "frame") continue;
     ++share.frames;
     share.frame_ms += ms_between(f.begin, f.end);
-    // The in-order queue runs one command at a time: their parts inside the frame add up.
-    for (const Span& d : spans)
-      if (d.lane == "device") share.busy_ms += std::max(0.0, ms_between(std::max(d.begin, f.begin), std::min(d.end, f.end)));
+    share.busy_ms += busy_ms_in(spans, f);
   }
   if (share.frames) share.frame_ms /= share.frames, share.busy_ms /= share.frames;
   return share;
+}
+
+void write_step_table(const std::vector<Span>& spans, const std::filesystem::path& file) {
+  std::vector<std::pair<std::string, std::pair<double, double>>> steps;  // step: its ms, the device's busy ms
+  for (const Span& s : spans) {
+    if (s.lane != "host") continue;
+    auto it = std::find_if(steps.begin(), steps.end(), [&](const auto& e) { return e.first == s.what; });
+    if (it == steps.end()) it = steps.insert(steps.end(), {s.what, {0.0, 0.0}});
+    it->second.first += ms_between(s.begin, s.end);
+    it->second.second += busy_ms_in(spans, s);
+  }
+  const double frames = std::max(1, device_share(spans).frames);
+  std::ofstream out(file);
+  out << "host step, ms a frame, device busy in it (ms a frame)\n";
+  for (const auto& [step, ms] : steps) out << step << ", " << ms.first / frames << ", " << ms.second / frames << "\n";
+  if (!out) throw std::runtime_error(file.string() + ": cannot write the table");
 }
 
 void write_trace(const std::vector<Span>& spans, const std::filesystem::path& file) {

@@ -16,6 +16,9 @@ struct DeviceShare {
 };
 DeviceShare device_share(const std::vector<timeline::Span>& spans);
 
+// Each host step's time a frame and the device's busy time inside it, a
+// line each in the order first recorded.
+void write_step_table(const std::vector<timeline::Span>& spans, const std::filesystem::path& file);
 // Trace Event Format JSON: a lane a row, times in microseconds from the first span.
 void write_trace(const std::vector<timeline::Span>& spans, const std::filesystem::path& file);
 // The lanes as rows of boxes, a step's name in its box where it fits, a

@@ -478,7 +478,7 @@ void Detector::process(const StereoInput& frame, FrameResult& r) {
 void Detector::stereo_step(const StereoInput& frame, std::vector<DetectedEdge>& edges, FrameResult& r) {
   auto t0 = std::chrono::steady_clock::now();
   backend_->finish_edges(right_edges_);
-  r.ms.edges += step_ms("right edges, finish", t0);
+  r.ms.edges += step_ms("right edges: finish", t0);
   t0 = std::chrono::steady_clock::now();
   stereo_update(frame.left, frame.right, right_edges_, edges, state_, r);
   r.ms.stereo = step_ms("stereo search", t0);
@@ -536,7 +536,7 @@ void Detector::extract_edges(const StereoInput& frame, FrameResult& r) {
   if (config_.mode == Mode::stereo) {  // the left's thresholds
     t0 = std::chrono::steady_clock::now();
     backend_->start_edges(frame.right, plan, right_edges_);
-    r.ms.edges += step_ms("right edges, start", t0);
+    r.ms.edges += step_ms("right edges: start", t0);
   }
 }
 
