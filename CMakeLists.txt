@@ -96,6 +96,7 @@ add_library(thinobs
   host/io/sensor_yaml.cpp
   host/io/sequence.cpp
   host/io/rectify.cpp
+  host/loop_threads.cpp
   host/estimation/edge_threshold.cpp
   host/estimation/motion_prior.cpp
   host/estimation/gyro_bias.cpp

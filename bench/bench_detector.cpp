@@ -136,13 +136,7 @@ void detector_sizes(benchmark::internal::Benchmark* b) {
 BENCHMARK_CAPTURE(BM_Detector, ref, std::string("ref"))->Apply(detector_sizes);
 BENCHMARK_CAPTURE(BM_Detector, simd, std::string("simd"))->Apply(detector_sizes);
 BENCHMARK_CAPTURE(BM_Detector, opencl, std::string("opencl"))->Apply(detector_sizes);
-BENCHMARK_CAPTURE(BM_Detector, opencl_profiled, std::string("opencl"), true)
-    ->ArgNames({"w", "h", "mono"})
-    ->Args({640, 480, 0})
-    ->Args({1280, 720, 0})
-    ->Args({640, 480, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Detector, opencl_profiled, std::string("opencl"), true)->Apply(detector_sizes);
 
 }  // namespace
 

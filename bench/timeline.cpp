@@ -106,9 +106,10 @@ void draw_timeline(const std::vector<Span>& spans, const std::filesystem::path& 
     cv::rectangle(img, box, c, cv::FILLED);
     int base = 0;
     const cv::Size text = cv::getTextSize(s.what, cv::FONT_HERSHEY_SIMPLEX, 0.35, 1, &base);
+    const cv::Scalar ink = s.lane == "frame" ? cv::Scalar(0, 0, 0) : cv::Scalar(255, 255, 255);  // on light grey: black
     if (text.width + 4 <= box.width)
-      cv::putText(img, s.what, {x0 + 2, box.y + box.height / 2 + text.height / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.35,
-                  {255, 255, 255}, 1, cv::LINE_AA);
+      cv::putText(img, s.what, {x0 + 2, box.y + box.height / 2 + text.height / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.35, ink,
+                  1, cv::LINE_AA);
   }
   const double tick = total_ms > 40 ? 10 : total_ms > 8 ? 2 : 1;
   for (double t = 0; t <= total_ms; t += tick) {

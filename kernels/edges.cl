@@ -138,10 +138,11 @@ static inline int dog_at(__global const ushort* b0, __global const ushort* b1, i
 // A zero crossing lies between two 4-neighbours of opposite DoG sign (zero
 // counts as positive); the pixel nearer to zero takes it, the left or upper
 // one on a tie. level: 0 nothing, 1 weak, 2 strong; the strong ones start the
-// hysteresis mask.
+// hysteresis mask. crossings: 0 none, 1 a crossing, 3 one whose level a thin
+// structure's boost could raise (stages/formulas.h): boost_lines walks those.
 static inline void classify_pixel(__global const ushort* b0, __global const ushort* b1, int W, int H, int high_sq,
-                                  int low_sq, int x, int y, __global uchar* level, __global uchar* mask,
-                                  __global uchar* crossings) {
+                                  int low_sq, int boost_floor_sq, int x, int y, __global uchar* level,
+                                  __global uchar* mask, __global uchar* crossings) {
   const int i = y * W + x;
   const int d = dog_at(b0, b1, i), ad = abs(d);
   const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
@@ -153,16 +154,17 @@ static inline void classify_pixel(__global const ushort* b0, __global const usho
     const int first = k == 1 || k == 3;
     crossing |= ad < abs(e) || (ad == abs(e) && first);
   }
-  uchar l = 0;
+  uchar l = 0, c = 0;
   if (crossing) {
     const int gx = (int)b0[y * W + clamp_index(x + 1, W)] - (int)b0[y * W + clamp_index(x - 1, W)];
     const int gy = (int)b0[clamp_index(y + 1, H) * W + x] - (int)b0[clamp_index(y - 1, H) * W + x];
     const int m2 = gx * gx + gy * gy;
     l = m2 >= high_sq ? 2 : (m2 >= low_sq ? 1 : 0);
+    c = m2 < high_sq && m2 * THINOBS_LINE_BOOST_SQ >= low_sq && m2 >= boost_floor_sq ? 3 : 1;
   }
   level[i] = l;
   mask[i] = l == 2 ? 255 : 0;
-  crossings[i] = crossing ? 1 : 0;
+  crossings[i] = c;
 }
 
 #if PIXELS_PER_ITEM > 1
@@ -179,7 +181,7 @@ static inline intV takes_crossing(intV d, intV e, int first) {
 #endif
 
 __kernel void classify(__global const ushort* b0, __global const ushort* b1, int W, int H, int high_sq, int low_sq,
-                       __global uchar* level, __global uchar* mask, __global uchar* crossings) {
+                       int boost_floor_sq, __global uchar* level, __global uchar* mask, __global uchar* crossings) {
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
   if (x0 >= W || y >= H) return;
 #if PIXELS_PER_ITEM > 1
@@ -199,13 +201,54 @@ __kernel void classify(__global const ushort* b0, __global const ushort* b1, int
     const intV l = crossing & select(select((intV)(0), (intV)(1), m2 >= low_sq), (intV)(2), m2 >= high_sq);
     STORE_V(ucharV, convert_ucharV(l), level, i);
     STORE_V(ucharV, convert_ucharV(select((intV)(0), (intV)(255), l == 2)), mask, i);
-    STORE_V(ucharV, convert_ucharV(crossing & (intV)(1)), crossings, i);
+    const intV raisable = crossing & (m2 < (intV)(high_sq)) & (m2 * (intV)(THINOBS_LINE_BOOST_SQ) >= (intV)(low_sq)) &
+                          (m2 >= (intV)(boost_floor_sq));
+    STORE_V(ucharV, convert_ucharV((crossing & (intV)(1)) | (raisable & (intV)(2))), crossings, i);
     return;
   }
 #endif
   for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x)
-    classify_pixel(b0, b1, W, H, high_sq, low_sq, x, y, level, mask, crossings);
+    classify_pixel(b0, b1, W, H, high_sq, low_sq, boost_floor_sq, x, y, level, mask, crossings);
 }
+
+// Bit k set where byte k of a comparison's result (a char vector: -1 or 0
+// a byte) is set: each 32-bit word's four bytes, masked to 0/1, gathered
+// into its top nibble by one multiply (their products land on distinct
+// bits, without carries). Whole words, no vector halves: oclgrind counts a
+// half (a shuffle with an undefined operand) as an uninitialised value.
+static inline uint bits_of_4(uint w) { return ((w & 0x01010101u) * 0x01020408u) >> 24; }
+#ifdef __ENDIAN_LITTLE__
+static inline uint bits_of_16(char16 on) {
+  const uint4 w = as_uint4(on);
+  return bits_of_4(w.x) | bits_of_4(w.y) << 4 | bits_of_4(w.z) << 8 | bits_of_4(w.w) << 12;
+}
+#if PIXELS_PER_ITEM == 16
+#define lane_bits bits_of_16
+#elif PIXELS_PER_ITEM == 8
+static inline uint lane_bits(char8 on) { return bits_of_4(as_uint2(on).x) | bits_of_4(as_uint2(on).y) << 4; }
+#elif PIXELS_PER_ITEM == 4
+static inline uint lane_bits(char4 on) { return bits_of_4(as_uint(on)); }
+#elif PIXELS_PER_ITEM == 2
+static inline uint lane_bits(char2 on) { return bits_of_4(as_ushort(on)); }
+#endif
+#else  // big-endian: byte by byte
+static inline uint bits_of_16(char16 on) {
+  char b[16];
+  vstore16(on, 0, b);
+  uint bits = 0;
+  for (int k = 0; k < 16; ++k) bits |= (uint)(b[k] != 0) << k;
+  return bits;
+}
+#if PIXELS_PER_ITEM > 1
+static inline uint lane_bits(charV on) {
+  char b[PIXELS_PER_ITEM];
+  vstoreV(on, 0, b);
+  uint bits = 0;
+  for (int k = 0; k < PIXELS_PER_ITEM; ++k) bits |= (uint)(b[k] != 0) << k;
+  return bits;
+}
+#endif
+#endif
 
 // The finer blur's gradient at (x, y), the borders replicated.
 static inline void blur_gradient(__global const ushort* b0, int W, int H, int x, int y, int* gx, int* gy) {
@@ -214,44 +257,53 @@ static inline void blur_gradient(__global const ushort* b0, int W, int H, int x,
 }
 
 // Thin structures' flanks (stages/formulas.h, ref/edges.cpp): after
-// classify, a crossing whose boosted strength would raise its level, and
-// whose first crossing along its gradient line either way is its other
-// flank, takes the boosted level. Each work-item writes its own pixels only.
+// classify, a crossing that it marked raisable (3), and whose first crossing
+// along its gradient line either way is its other flank, takes the boosted
+// level. Each work-item writes its own pixels only.
+static inline void boost_pixel(__global const ushort* b0, __global const uchar* crossings, int W, int H, int high_sq,
+                               int x, int y, __global uchar* level, __global uchar* mask) {
+  int gx, gy;
+  blur_gradient(b0, W, H, x, y, &gx, &gy);
+  float nx, ny;
+  line_direction(gx, gy, &nx, &ny);
+  const int M = gx * gx + gy * gy;
+  int flank = 0;
+  for (int side = 1; side >= -1 && !flank; side -= 2) {
+    int last_x = x, last_y = y;
+    for (int d = 1; d <= THINOBS_LINE_REACH; ++d) {
+      const int qx = x + line_offset(side * d, nx, gx, M), qy = y + line_offset(side * d, ny, gy, M);
+      if (qx < 0 || qy < 0 || qx >= W || qy >= H) break;
+      if (qx == last_x && qy == last_y) continue;
+      last_x = qx;
+      last_y = qy;
+      if (!crossings[qy * W + qx]) continue;
+      int qgx, qgy;
+      blur_gradient(b0, W, H, qx, qy, &qgx, &qgy);
+      flank = line_partners(gx, gy, qgx, qgy);
+      break;
+    }
+  }
+  if (!flank) return;
+  const int strong = M * THINOBS_LINE_BOOST_SQ >= high_sq;
+  level[y * W + x] = strong ? 2 : 1;
+  if (strong) mask[y * W + x] = 255;
+}
+
 __kernel void boost_lines(__global const ushort* b0, __global const uchar* crossings, int W, int H, int high_sq,
-                          int low_sq, int boost_floor_sq, __global uchar* level, __global uchar* mask) {
+                          __global uchar* level, __global uchar* mask) {
   const int x0 = get_global_id(0) * PIXELS_PER_ITEM, y = get_global_id(1);
   if (y >= H) return;
-  for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x) {
-    const int i = y * W + x;
-    if (!crossings[i] || level[i] == 2) continue;
-    int gx, gy;
-    blur_gradient(b0, W, H, x, y, &gx, &gy);
-    const long m2 = (long)gx * gx + (long)gy * gy;
-    if (!(m2 * THINOBS_LINE_BOOST_SQ >= low_sq) || m2 < boost_floor_sq) continue;
-    int flank = 0;
-    float nx, ny;
-    line_direction(gx, gy, &nx, &ny);
-    const int M = gx * gx + gy * gy;
-    for (int side = 1; side >= -1 && !flank; side -= 2) {
-      int last_x = x, last_y = y;
-      for (int d = 1; d <= THINOBS_LINE_REACH; ++d) {
-        const int qx = x + line_offset(side * d, nx, gx, M), qy = y + line_offset(side * d, ny, gy, M);
-        if (qx < 0 || qy < 0 || qx >= W || qy >= H) break;
-        if (qx == last_x && qy == last_y) continue;
-        last_x = qx;
-        last_y = qy;
-        if (!crossings[qy * W + qx]) continue;
-        int qgx, qgy;
-        blur_gradient(b0, W, H, qx, qy, &qgx, &qgy);
-        flank = line_partners(gx, gy, qgx, qgy);
-        break;
-      }
-    }
-    if (!flank) continue;
-    const int strong = m2 * THINOBS_LINE_BOOST_SQ >= high_sq;
-    level[i] = strong ? 2 : 1;
-    if (strong) mask[i] = 255;
+#if PIXELS_PER_ITEM > 1
+  // A tenth of the pixels are raisable: their lanes, found in one test, not
+  // a branch a pixel (which mispredicted on every other crossing).
+  if (x0 + PIXELS_PER_ITEM <= W) {
+    for (uint open = lane_bits(vloadV(0, crossings + y * W + x0) == (ucharV)(3)); open; open &= open - 1u)
+      boost_pixel(b0, crossings, W, H, high_sq, x0 + 31 - (int)clz(open & (0u - open)), y, level, mask);
+    return;
   }
+#endif
+  for (int x = x0; x < min(W, x0 + PIXELS_PER_ITEM); ++x)
+    if (crossings[y * W + x] == 3) boost_pixel(b0, crossings, W, H, high_sq, x, y, level, mask);
 }
 
 // Hysteresis, one pass, as the device prefers it (HYSTERESIS_SERIAL, chosen
@@ -451,45 +503,6 @@ static inline ALWAYS_INLINE void list_edge(__global const ushort* b0, __global c
   index[row + x] = n;
   edges[n] = e;
 }
-
-// Bit k set where byte k of a comparison's result (a char vector: -1 or 0
-// a byte) is set: each 32-bit word's four bytes, masked to 0/1, gathered
-// into its top nibble by one multiply (their products land on distinct
-// bits, without carries). Whole words, no vector halves: oclgrind counts a
-// half (a shuffle with an undefined operand) as an uninitialised value.
-static inline uint bits_of_4(uint w) { return ((w & 0x01010101u) * 0x01020408u) >> 24; }
-#ifdef __ENDIAN_LITTLE__
-static inline uint bits_of_16(char16 on) {
-  const uint4 w = as_uint4(on);
-  return bits_of_4(w.x) | bits_of_4(w.y) << 4 | bits_of_4(w.z) << 8 | bits_of_4(w.w) << 12;
-}
-#if PIXELS_PER_ITEM == 16
-#define lane_bits bits_of_16
-#elif PIXELS_PER_ITEM == 8
-static inline uint lane_bits(char8 on) { return bits_of_4(as_uint2(on).x) | bits_of_4(as_uint2(on).y) << 4; }
-#elif PIXELS_PER_ITEM == 4
-static inline uint lane_bits(char4 on) { return bits_of_4(as_uint(on)); }
-#elif PIXELS_PER_ITEM == 2
-static inline uint lane_bits(char2 on) { return bits_of_4(as_ushort(on)); }
-#endif
-#else  // big-endian: byte by byte
-static inline uint bits_of_16(char16 on) {
-  char b[16];
-  vstore16(on, 0, b);
-  uint bits = 0;
-  for (int k = 0; k < 16; ++k) bits |= (uint)(b[k] != 0) << k;
-  return bits;
-}
-#if PIXELS_PER_ITEM > 1
-static inline uint lane_bits(charV on) {
-  char b[PIXELS_PER_ITEM];
-  vstoreV(on, 0, b);
-  uint bits = 0;
-  for (int k = 0; k < PIXELS_PER_ITEM; ++k) bits |= (uint)(b[k] != 0) << k;
-  return bits;
-}
-#endif
-#endif
 
 // A row of the map as one bit a pixel (rows of (W + 31) / 32 words) and,
 // before each word, the edges before it in raster order (n: before the

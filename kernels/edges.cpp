@@ -62,11 +62,9 @@ void EdgeKernels::start(Queue& queue, DeviceMaps& maps, const cv::Mat1b& grey_in
   }
   queue.write("write image", grey_.at_least(c, grey_kept_.total()), grey_kept_.total(), grey_kept_.data);
   blur(queue, plan, W, H, strips);
-  queue.run_2d(classify_, W, H, b0_(), b1_(), W, H, plan.high_sq, plan.low_sq, level_.at_least(c, pixels),
-               map.mask.at_least(c, pixels), crossings_.at_least(c, pixels));
-  if (plan.line_boost)
-    queue.run_2d(boost_lines_, W, H, b0_(), crossings_(), W, H, plan.high_sq, plan.low_sq, plan.boost_floor_sq,
-                 level_(), map.mask());
+  queue.run_2d(classify_, W, H, b0_(), b1_(), W, H, plan.high_sq, plan.low_sq, plan.boost_floor_sq,
+               level_.at_least(c, pixels), map.mask.at_least(c, pixels), crossings_.at_least(c, pixels));
+  if (plan.line_boost) queue.run_2d(boost_lines_, W, H, b0_(), crossings_(), W, H, plan.high_sq, level_(), map.mask());
   hysteresis_round(queue, W, H, map, 0);
   list_edges(queue, W, H, map);
 }

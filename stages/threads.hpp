@@ -16,6 +16,14 @@ inline int max_threads() {
 #endif
 }
 
+inline int team_size() {  // the threads of the parallel region it is called in
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+
 inline int thread_number() {
 #ifdef _OPENMP
   return omp_get_thread_num();

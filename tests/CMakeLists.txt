@@ -20,6 +20,7 @@ add_executable(thinobs_tests
   test_inverse_depth.cpp
   test_edge_threshold.cpp
   test_tracker.cpp
+  test_loop_threads.cpp
   test_labelling.cpp
   test_stereo_match.cpp
   test_config.cpp

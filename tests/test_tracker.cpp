@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <functional>
 #include <iostream>
+#include <opencv2/core/utility.hpp>
 #include <random>
 
 #include "host/estimation/motion_prior.hpp"
@@ -105,16 +106,20 @@ TEST(Tracker, ThePoseDoesNotDependOnTheCores) {
   MotionPrior prior;
   prior.source = MotionPrior::Source::odometry;
   prior.T_new_current = motion(0.027, 0.0, 0.4, 0.0);
-  const TrackResult serial = track(s.current, s.next, s.field, geometry(), prior, {}, false);
+  const TrackResult serial = track(s.current, s.next, s.field, geometry(), prior, {}, LoopThreads::caller);
   const int cores = omp_get_max_threads();
   for (int threads : {1, 2, 3, 7}) {
     omp_set_num_threads(threads);
-    const TrackResult r = track(s.current, s.next, s.field, geometry(), prior, {}, true);
-    EXPECT_TRUE(r.T_new_current.matrix() == serial.T_new_current.matrix()) << threads << " threads";
-    EXPECT_TRUE(r.covariance == serial.covariance) << threads << " threads";
-    EXPECT_EQ(r.matches, serial.matches);
-    EXPECT_EQ(r.iterations, serial.iterations);
+    for (LoopThreads where : {LoopThreads::openmp, LoopThreads::opencv}) {
+      cv::setNumThreads(threads);
+      const TrackResult r = track(s.current, s.next, s.field, geometry(), prior, {}, where);
+      EXPECT_TRUE(r.T_new_current.matrix() == serial.T_new_current.matrix()) << threads << " threads";
+      EXPECT_TRUE(r.covariance == serial.covariance) << threads << " threads";
+      EXPECT_EQ(r.matches, serial.matches);
+      EXPECT_EQ(r.iterations, serial.iterations);
+    }
   }
+  cv::setNumThreads(-1);
   omp_set_num_threads(cores);
 }
 #endif

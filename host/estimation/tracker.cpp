@@ -125,17 +125,18 @@ Eigen::Matrix3d translation_information(const MotionPrior& prior, const TrackerP
 
 // The normal equations at pose T. The edges are split into a fixed number of
 // parts, summed each on its own and then in order: the same sums whatever
-// the number of cores (on one when the backend's own threads have them).
+// the threads and their number.
 Normal linearise(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges, const DistanceField& field,
                  const RectifiedGeometry& g, const Eigen::Isometry3d& T, const MotionPrior& prior,
-                 const TrackerParams& p, [[maybe_unused]] bool threads) {  // unused without OpenMP
+                 const TrackerParams& p, LoopThreads threads) {
   constexpr int kParts = 16;
   std::array<Normal, kParts> parts;
   const std::size_t n_edges = edges.size();
-#pragma omp parallel for schedule(static) if (threads)
-  for (int k = 0; k < kParts; ++k)
-    add_edges(edges.data() + n_edges * k / kParts, edges.data() + n_edges * (k + 1) / kParts, new_edges, field, g, T,
-              prior.T_new_current, p, parts[k]);
+  for_each_range(threads, kParts, 0, [&](int begin, int end) {
+    for (int k = begin; k < end; ++k)
+      add_edges(edges.data() + n_edges * k / kParts, edges.data() + n_edges * (k + 1) / kParts, new_edges, field, g, T,
+                prior.T_new_current, p, parts[k]);
+  });
   Normal n;
   for (const Normal& part : parts) {
     n.H += part.H, n.b += part.b, n.cost += part.cost;
@@ -179,7 +180,7 @@ Eigen::Isometry3d apply(const Eigen::Isometry3d& T, const Vec6& d) {
 }  // namespace
 
 TrackResult track(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges, const DistanceField& field,
-                  const RectifiedGeometry& g, const MotionPrior& prior, const TrackerParams& p, bool threads) {
+                  const RectifiedGeometry& g, const MotionPrior& prior, const TrackerParams& p, LoopThreads threads) {
   TrackResult result;
   Eigen::Isometry3d T = prior.T_new_current;  // LM starts at the prior (paper Section 3.1.2)
   Normal n = linearise(edges, new_edges, field, g, T, prior, p, threads);

@@ -9,6 +9,7 @@
 
 #include "host/estimation/inverse_depth.hpp"
 #include "host/estimation/motion_prior.hpp"
+#include "host/loop_threads.hpp"
 #include "stages/stages.hpp"
 
 namespace thinobs {
@@ -106,9 +107,9 @@ struct TrackResult {
   bool lost = false;  // too few matches: the caller resets rather than trusting the pose
 };
 
-// threads: the edges over OpenMP's threads (results do not depend on how many).
+// threads: where the edges' sums run (the results do not depend on it).
 TrackResult track(const std::vector<TrackedEdge>& edges, const EdgeMap& new_edges, const DistanceField& field,
                   const RectifiedGeometry& g, const MotionPrior& prior, const TrackerParams& params,
-                  bool threads = true);
+                  LoopThreads threads = LoopThreads::openmp);
 
 }  // namespace thinobs

@@ -101,7 +101,7 @@ Detector::Detector(const DetectorConfig& config, const RectifiedGeometry& geomet
     : config_(validated(config)),
       geometry_(geometry),
       backend_(make_backend(config.backend, config.opencl_device, report)),
-      glue_threads_(!backend_->runs_own_cpu_threads()),
+      glue_threads_(backend_->runs_own_cpu_threads() ? LoopThreads::opencv : LoopThreads::openmp),
       pixels_on_device_(backend_->keep_pixels_on_device(true)),
       threshold_(config.edges,
                  [&] {
@@ -126,24 +126,26 @@ void Detector::stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right
   const double max_disparity = this->max_disparity();
   requests_.resize(edges.size());
   const int n = static_cast<int>(edges.size());
-#pragma omp parallel for schedule(static) if (glue_threads_)  // each edge its own: results independent of the cores
-  for (int i = 0; i < n; ++i) {
-    SearchRequest& q = requests_[i];
-    q.origin_x = edges[i].sx;
-    q.origin_y = edges[i].sy;
-    q.dir_x = -1;  // the right view sees a point at x - u
-    q.dir_y = 0;
-    q.gx = edges[i].gx;
-    q.gy = edges[i].gy;
-    double lo = 0, hi = max_disparity;
-    if (state[i].rho > 0) {  // a propagated edge: its 2-sigma interval only (paper Section 3.2)
-      const double u = state[i].rho * bf, su = std::sqrt(state[i].variance) * bf;
-      lo = std::max(0.0, u - std::max(2 * su, 1.0));
-      hi = std::min(max_disparity, u + std::max(2 * su, 1.0));
+  // Each edge its own: the results do not depend on the threads.
+  for_each_range(glue_threads_, n, 0, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      SearchRequest& q = requests_[i];
+      q.origin_x = edges[i].sx;
+      q.origin_y = edges[i].sy;
+      q.dir_x = -1;  // the right view sees a point at x - u
+      q.dir_y = 0;
+      q.gx = edges[i].gx;
+      q.gy = edges[i].gy;
+      double lo = 0, hi = max_disparity;
+      if (state[i].rho > 0) {  // a propagated edge: its 2-sigma interval only (paper Section 3.2)
+        const double u = state[i].rho * bf, su = std::sqrt(state[i].variance) * bf;
+        lo = std::max(0.0, u - std::max(2 * su, 1.0));
+        hi = std::min(max_disparity, u + std::max(2 * su, 1.0));
+      }
+      q.t_min = static_cast<float>(std::ceil(lo));
+      q.t_max = static_cast<float>(hi);
     }
-    q.t_min = static_cast<float>(std::ceil(lo));
-    q.t_max = static_cast<float>(hi);
-  }
+  });
   // Every candidate of the row listed, for the choice by the two views'
   // grey levels; a steep edge's also on the rows beside (stereo_row_band).
   // A shallow edge's neighbouring rows hold the same edge shifted along
@@ -173,42 +175,44 @@ void Detector::stereo_update(const cv::Mat1b& left_image, const cv::Mat1b& right
   }
   const double quantisation = config_.stereo_sigma_px * config_.stereo_sigma_px;
   stereo_outcome_.resize(edges.size());
-#pragma omp parallel for schedule(dynamic, 256) if (glue_threads_)  // the choices cost unevenly; each edge its own
-  for (int i = 0; i < n; ++i) {
-    SearchResult s = results_[i];
-    stereo_outcome_[i].is_new = !(state[i].rho > 0);
-    StereoOutcome& outcome = stereo_outcome_[i].outcome;
-    outcome = StereoOutcome::no_candidate;
-    if (s.count == 0) continue;
-    // Candidates at one place (one, or the same edge on the band's rows) need
-    // no choice. Of more candidates than listed, the unlisted were not
-    // compared: ambiguous, no measurement.
-    if (s.count > 1) {
-      if (static_cast<std::size_t>(s.count) > K) {
-        outcome = StereoOutcome::over_listed;
-        continue;
+  // The choices cost unevenly: pieces of 256 edges, taken in turn.
+  for_each_range(glue_threads_, n, 256, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      SearchResult s = results_[i];
+      stereo_outcome_[i].is_new = !(state[i].rho > 0);
+      StereoOutcome& outcome = stereo_outcome_[i].outcome;
+      outcome = StereoOutcome::no_candidate;
+      if (s.count == 0) continue;
+      // Candidates at one place (one, or the same edge on the band's rows) need
+      // no choice. Of more candidates than listed, the unlisted were not
+      // compared: ambiguous, no measurement.
+      if (s.count > 1) {
+        if (static_cast<std::size_t>(s.count) > K) {
+          outcome = StereoOutcome::over_listed;
+          continue;
+        }
+        StereoChoice c = stereo_places(candidates_of_[i], s.count, config_.stereo_match);
+        // At several places, a new edge's candidates (its whole row) are
+        // compared by the views' grey levels, and so are a propagated edge's
+        // (within its 2-sigma interval) unless compare_propagated is off.
+        if (c.places > 1 && (config_.stereo_match.compare_propagated || stereo_outcome_[i].is_new))
+          c = choose_stereo_match(left_image, right_image, edges[i].x, edges[i].y, candidates_of_[i], s.count,
+                                  config_.stereo_match);
+        // Nothing like the edge, or alike at several places: no measurement.
+        if (c.count == 0 || c.places > 1) {
+          outcome = c.count == 0 ? StereoOutcome::unlike : StereoOutcome::ambiguous;
+          continue;
+        }
+        s.mean_t = static_cast<float>(c.mean), s.variance = static_cast<float>(c.variance);
       }
-      StereoChoice c = stereo_places(candidates_of_[i], s.count, config_.stereo_match);
-      // At several places, a new edge's candidates (its whole row) are
-      // compared by the views' grey levels, and so are a propagated edge's
-      // (within its 2-sigma interval) unless compare_propagated is off.
-      if (c.places > 1 && (config_.stereo_match.compare_propagated || stereo_outcome_[i].is_new))
-        c = choose_stereo_match(left_image, right_image, edges[i].x, edges[i].y, candidates_of_[i], s.count,
-                                config_.stereo_match);
-      // Nothing like the edge, or alike at several places: no measurement.
-      if (c.count == 0 || c.places > 1) {
-        outcome = c.count == 0 ? StereoOutcome::unlike : StereoOutcome::ambiguous;
-        continue;
-      }
-      s.mean_t = static_cast<float>(c.mean), s.variance = static_cast<float>(c.variance);
+      // Ambiguous matches (several candidates) give a large variance: little weight.
+      const double rho = s.mean_t / bf;
+      const double var = (s.variance + quantisation) * aperture_factor(edges[i].gx, edges[i].gy, 1.0, 0.0, config_.stereo_min_aperture_cos) / (bf * bf);
+      if (!(rho > 0)) continue;
+      outcome = StereoOutcome::measured;
+      state[i] = state[i].rho > 0 ? fuse(state[i], rho, var) : InverseDepth{rho, var};
     }
-    // Ambiguous matches (several candidates) give a large variance: little weight.
-    const double rho = s.mean_t / bf;
-    const double var = (s.variance + quantisation) * aperture_factor(edges[i].gx, edges[i].gy, 1.0, 0.0, config_.stereo_min_aperture_cos) / (bf * bf);
-    if (!(rho > 0)) continue;
-    outcome = StereoOutcome::measured;
-    state[i] = state[i].rho > 0 ? fuse(state[i], rho, var) : InverseDepth{rho, var};
-  }
+  });
   for (int i = 0; i < n; ++i) {
     StereoOutcomes& counts = stereo_outcome_[i].is_new ? r.stereo_new : r.stereo_propagated;
     switch (stereo_outcome_[i].outcome) {
@@ -297,43 +301,44 @@ void Detector::temporal_requests(const std::vector<Baseline>& baselines, const s
   requests_.resize(edges.size());
   const int n = static_cast<int>(edges.size());
   const int last = static_cast<int>(baselines.size()) - 1;
-#pragma omp parallel for schedule(static) if (glue_threads_)
-  for (int i = 0; i < n; ++i) {
-    SearchRequest& q = requests_[i];
-    q = SearchRequest{};
-    q.t_max = -1;
-    segments[i].baseline = -1;
-    const Eigen::Vector3d m((edges[i].sx - g.cx) / g.fx, (edges[i].sy - g.cy) / g.fy, 1.0);
-    const Eigen::Vector2d normal = Eigen::Vector2d(edges[i].gx, edges[i].gy).normalized();
-    // The shortest baseline whose flow across the edge measures its depth
-    // (temporal_min_flow px per 1/m), else the longest: forward motion moves
-    // an edge near the focus of expansion, or one along its epipolar line (a
-    // horizontal cable near the camera's height), little across itself.
-    for (int b = 0; b <= last; ++b) {
-      Segment s{baselines[b].T.linear() * m, baselines[b].T.translation(), config_.min_rho, config_.max_rho, {}, {}, b};
-      if (state[i].rho > 0) {
-        const double sd = std::sqrt(state[i].variance);
-        s.rho_lo = std::max(config_.min_rho * 0.5, state[i].rho - 2 * sd);
-        s.rho_hi = std::min(kMaxInverseDepth, state[i].rho + 2 * sd);
+  for_each_range(glue_threads_, n, 0, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      SearchRequest& q = requests_[i];
+      q = SearchRequest{};
+      q.t_max = -1;
+      segments[i].baseline = -1;
+      const Eigen::Vector3d m((edges[i].sx - g.cx) / g.fx, (edges[i].sy - g.cy) / g.fy, 1.0);
+      const Eigen::Vector2d normal = Eigen::Vector2d(edges[i].gx, edges[i].gy).normalized();
+      // The shortest baseline whose flow across the edge measures its depth
+      // (temporal_min_flow px per 1/m), else the longest: forward motion moves
+      // an edge near the focus of expansion, or one along its epipolar line (a
+      // horizontal cable near the camera's height), little across itself.
+      for (int b = 0; b <= last; ++b) {
+        Segment s{baselines[b].T.linear() * m, baselines[b].T.translation(), config_.min_rho, config_.max_rho, {}, {}, b};
+        if (state[i].rho > 0) {
+          const double sd = std::sqrt(state[i].variance);
+          s.rho_lo = std::max(config_.min_rho * 0.5, state[i].rho - 2 * sd);
+          s.rho_hi = std::min(kMaxInverseDepth, state[i].rho + 2 * sd);
+        }
+        const Eigen::Vector3d X0 = s.a + s.rho_lo * s.b, X1 = s.a + s.rho_hi * s.b;
+        if (X0.z() <= 1e-3 || X1.z() <= 1e-3) continue;
+        const Eigen::Vector2d p0 = project(X0), p1 = project(X1);
+        const double length = (p1 - p0).norm();
+        if (length < config_.min_parallax_px) continue;  // no parallax: nothing to learn
+        s.p0 = p0;
+        s.dir = (p1 - p0) / length;
+        const double flow = length * std::abs(s.dir.dot(normal)) / (s.rho_hi - s.rho_lo);
+        if (flow < config_.temporal_min_flow && b < last) continue;
+        q.origin_x = static_cast<float>(p0.x()), q.origin_y = static_cast<float>(p0.y());
+        q.dir_x = static_cast<float>(s.dir.x()), q.dir_y = static_cast<float>(s.dir.y());
+        q.t_min = 0, q.t_max = static_cast<float>(length);
+        clip_to_image(q, g.width, g.height);  // a near depth's end of the line often lies far off the image
+        q.gx = edges[i].gx, q.gy = edges[i].gy;
+        segments[i] = s;
+        break;
       }
-      const Eigen::Vector3d X0 = s.a + s.rho_lo * s.b, X1 = s.a + s.rho_hi * s.b;
-      if (X0.z() <= 1e-3 || X1.z() <= 1e-3) continue;
-      const Eigen::Vector2d p0 = project(X0), p1 = project(X1);
-      const double length = (p1 - p0).norm();
-      if (length < config_.min_parallax_px) continue;  // no parallax: nothing to learn
-      s.p0 = p0;
-      s.dir = (p1 - p0) / length;
-      const double flow = length * std::abs(s.dir.dot(normal)) / (s.rho_hi - s.rho_lo);
-      if (flow < config_.temporal_min_flow && b < last) continue;
-      q.origin_x = static_cast<float>(p0.x()), q.origin_y = static_cast<float>(p0.y());
-      q.dir_x = static_cast<float>(s.dir.x()), q.dir_y = static_cast<float>(s.dir.y());
-      q.t_min = 0, q.t_max = static_cast<float>(length);
-      clip_to_image(q, g.width, g.height);  // a near depth's end of the line often lies far off the image
-      q.gx = edges[i].gx, q.gy = edges[i].gy;
-      segments[i] = s;
-      break;
     }
-  }
+  });
 }
 
 void Detector::temporal_fuse(const std::vector<Baseline>& baselines, std::size_t K, const std::vector<DetectedEdge>& edges,
@@ -342,40 +347,41 @@ void Detector::temporal_fuse(const std::vector<Baseline>& baselines, std::size_t
   const std::vector<Segment>& segments = segments_;
   const int n = static_cast<int>(edges.size());
   const double quantisation = config_.temporal_sigma_px * config_.temporal_sigma_px;
-#pragma omp parallel for schedule(static) if (glue_threads_)
-  for (int i = 0; i < n; ++i) {
-    const Segment& s = segments[i];
-    if (s.baseline < 0) continue;
-    const SearchResult& r = results_[i];
-    if (r.count == 0) continue;
-    // Candidates at several places (a repeated texture along the segment) or
-    // more than listed: no measurement. Their mean lies between them.
-    if (K && r.count > 1 &&
-        (static_cast<std::size_t>(r.count) > K || stereo_places(temporal_listed_[i], r.count, config_.stereo_match).places > 1))
-      continue;
-    // Position along the segment -> inverse depth. With X = a + rho b,
-    // t(rho) = (P + rho Q) / (a_z + rho b_z): a ratio of linear terms, solved in closed form.
-    const double ox = g.cx - s.p0.x(), oy = g.cy - s.p0.y();
-    const double P = (g.fx * s.a.x() + ox * s.a.z()) * s.dir.x() + (g.fy * s.a.y() + oy * s.a.z()) * s.dir.y();
-    const double Q = (g.fx * s.b.x() + ox * s.b.z()) * s.dir.x() + (g.fy * s.b.y() + oy * s.b.z()) * s.dir.y();
-    const double t = r.mean_t;
-    if (!(std::abs(Q - t * s.b.z()) > 1e-12)) continue;
-    const double rho = std::clamp((t * s.a.z() - P) / (Q - t * s.b.z()), s.rho_lo, s.rho_hi);
-    const double depth_term = s.a.z() + rho * s.b.z();
-    const double dt_drho = (Q * s.a.z() - P * s.b.z()) / (depth_term * depth_term);
-    if (!(std::abs(dt_drho) > 1e-9)) continue;
-    // The length's share moves the edge across itself: the aperture factor makes that a shift along the line.
-    const Eigen::Vector2d normal = Eigen::Vector2d(edges[i].gx, edges[i].gy).normalized();
-    const Baseline& base = baselines[s.baseline];
-    const double length_px2 = landing_variance_px2(s.a + rho * s.b, rho, normal, base.length_covariance, g) +
-                              rotation_landing_variance_px2(s.a + rho * s.b, normal, base.rotation_covariance, g);
-    const double var = (r.variance + quantisation + length_px2) *
-                       aperture_factor(edges[i].gx, edges[i].gy, s.dir.x(), s.dir.y(), config_.min_aperture_cos) /
-                       (dt_drho * dt_drho);
-    // A new edge: stereo has no prior to fuse with; mono starts from a vague guess.
-    const InverseDepth prior = state[i].rho > 0 ? state[i] : mode_.new_edge_prior;
-    state[i] = prior.rho > 0 ? fuse(prior, rho, var) : InverseDepth{rho, var};
-  }
+  for_each_range(glue_threads_, n, 0, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      const Segment& s = segments[i];
+      if (s.baseline < 0) continue;
+      const SearchResult& r = results_[i];
+      if (r.count == 0) continue;
+      // Candidates at several places (a repeated texture along the segment) or
+      // more than listed: no measurement. Their mean lies between them.
+      if (K && r.count > 1 &&
+          (static_cast<std::size_t>(r.count) > K || stereo_places(temporal_listed_[i], r.count, config_.stereo_match).places > 1))
+        continue;
+      // Position along the segment -> inverse depth. With X = a + rho b,
+      // t(rho) = (P + rho Q) / (a_z + rho b_z): a ratio of linear terms, solved in closed form.
+      const double ox = g.cx - s.p0.x(), oy = g.cy - s.p0.y();
+      const double P = (g.fx * s.a.x() + ox * s.a.z()) * s.dir.x() + (g.fy * s.a.y() + oy * s.a.z()) * s.dir.y();
+      const double Q = (g.fx * s.b.x() + ox * s.b.z()) * s.dir.x() + (g.fy * s.b.y() + oy * s.b.z()) * s.dir.y();
+      const double t = r.mean_t;
+      if (!(std::abs(Q - t * s.b.z()) > 1e-12)) continue;
+      const double rho = std::clamp((t * s.a.z() - P) / (Q - t * s.b.z()), s.rho_lo, s.rho_hi);
+      const double depth_term = s.a.z() + rho * s.b.z();
+      const double dt_drho = (Q * s.a.z() - P * s.b.z()) / (depth_term * depth_term);
+      if (!(std::abs(dt_drho) > 1e-9)) continue;
+      // The length's share moves the edge across itself: the aperture factor makes that a shift along the line.
+      const Eigen::Vector2d normal = Eigen::Vector2d(edges[i].gx, edges[i].gy).normalized();
+      const Baseline& base = baselines[s.baseline];
+      const double length_px2 = landing_variance_px2(s.a + rho * s.b, rho, normal, base.length_covariance, g) +
+                                rotation_landing_variance_px2(s.a + rho * s.b, normal, base.rotation_covariance, g);
+      const double var = (r.variance + quantisation + length_px2) *
+                         aperture_factor(edges[i].gx, edges[i].gy, s.dir.x(), s.dir.y(), config_.min_aperture_cos) /
+                         (dt_drho * dt_drho);
+      // A new edge: stereo has no prior to fuse with; mono starts from a vague guess.
+      const InverseDepth prior = state[i].rho > 0 ? state[i] : mode_.new_edge_prior;
+      state[i] = prior.rho > 0 ? fuse(prior, rho, var) : InverseDepth{rho, var};
+    }
+  });
 }
 
 const EdgeMap& Detector::earlier_map(PastFrame& past) {
@@ -391,18 +397,20 @@ const EdgeMap& Detector::earlier_map(PastFrame& past) {
   // longer baseline); its pixels set again (unless they stay on the device),
   // the map equals the one the backend made, and so may keep its device copy's tag.
   const int old_n = pixels_on_device_ ? 0 : static_cast<int>(map.edges.size());
-#pragma omp parallel for schedule(static) if (glue_threads_)
-  for (int i = 0; i < old_n; ++i) {
-    const EdgePixel& e = map.edges[i];
-    map.mask(e.y, e.x) = 0, map.index(e.y, e.x) = -1;
-  }
+  for_each_range(glue_threads_, old_n, 0, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      const EdgePixel& e = map.edges[i];
+      map.mask(e.y, e.x) = 0, map.index(e.y, e.x) = -1;
+    }
+  });
   map.edges = past.edges;
   const int n = pixels_on_device_ ? 0 : static_cast<int>(map.edges.size());
-#pragma omp parallel for schedule(static) if (glue_threads_)
-  for (int i = 0; i < n; ++i) {
-    const EdgePixel& e = map.edges[i];
-    map.mask(e.y, e.x) = 255, map.index(e.y, e.x) = i;
-  }
+  for_each_range(glue_threads_, n, 0, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      const EdgePixel& e = map.edges[i];
+      map.mask(e.y, e.x) = 255, map.index(e.y, e.x) = i;
+    }
+  });
   map.host_pixels = !pixels_on_device_;
   map.strong = past.strong;
   map.device_tag = past.device_tag;
@@ -546,20 +554,22 @@ void Detector::start_depths(std::vector<DetectedEdge>& edges) {
   const int n = static_cast<int>(left_edges_.edges.size());
   edges.resize(left_edges_.edges.size());
   state_.resize(edges.size());
-#pragma omp parallel for schedule(static) if (glue_threads_)
-  for (int i = 0; i < n; ++i) {
-    const EdgePixel& e = left_edges_.edges[i];
-    edges[i] = DetectedEdge{};
-    edges[i].x = e.x, edges[i].y = e.y, edges[i].sx = e.sx, edges[i].sy = e.sy, edges[i].gx = e.gx, edges[i].gy = e.gy;
-    state_[i] = InverseDepth{0, 0};
-  }
+  for_each_range(glue_threads_, n, 0, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      const EdgePixel& e = left_edges_.edges[i];
+      edges[i] = DetectedEdge{};
+      edges[i].x = e.x, edges[i].y = e.y, edges[i].sx = e.sx, edges[i].sy = e.sy, edges[i].gx = e.gx, edges[i].gy = e.gy;
+      state_[i] = InverseDepth{0, 0};
+    }
+  });
 }
 
 void Detector::finish_depths(std::vector<DetectedEdge>& edges) const {
   const int n = static_cast<int>(edges.size());
-#pragma omp parallel for schedule(static) if (glue_threads_)
-  for (int i = 0; i < n; ++i)
-    if (state_[i].rho > 0) edges[i].rho = state_[i].rho, edges[i].sigma = std::sqrt(state_[i].variance);
+  for_each_range(glue_threads_, n, 0, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i)
+      if (state_[i].rho > 0) edges[i].rho = state_[i].rho, edges[i].sigma = std::sqrt(state_[i].variance);
+  });
 }
 
 Detector::Step Detector::track_step(const StereoInput& frame, FrameResult& r) {
@@ -682,14 +692,12 @@ void Detector::land_previous_edges(const Eigen::Isometry3d& T, const std::vector
   const int W = geometry_.width;
   const int* squared = field_.squared.ptr<int>(0);
   const int* nearest = field_.nearest.ptr<int>(0);
-#pragma omp parallel if (glue_threads_)
-  {
-    // First where each lands (the pixel, kept in `onto`), then the field and
-    // the new edges read there, those of a few edges ahead fetched early: the
-    // landings scatter over the field (7 MB at 1280x720), and every read
-    // there had waited for memory.
-#pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i) {
+  // First where each lands (the pixel, kept in `onto`), then the field and
+  // the new edges read there, those of a few edges ahead fetched early: the
+  // landings scatter over the field (7 MB at 1280x720), and every read
+  // there had waited for memory.
+  for_each_range(glue_threads_, n, 0, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
       const DetectedEdge& e = previous_[i];
       Moved& m = moved_[i];
       m.onto = m.pixel = -1;
@@ -701,14 +709,15 @@ void Detector::land_previous_edges(const Eigen::Isometry3d& T, const std::vector
       if (ix < 0 || iy < 0 || ix >= W || iy >= geometry_.height) continue;
       m.onto = m.pixel = iy * W + ix, m.estimate = p.estimate;
     }
-    constexpr int kFieldAhead = 16, kEdgeAhead = 8;
-#pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i) {
-      if (i + kFieldAhead < n && moved_[i + kFieldAhead].onto >= 0) {
+  });
+  constexpr int kFieldAhead = 16, kEdgeAhead = 8;
+  for_each_range(glue_threads_, n, 0, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      if (i + kFieldAhead < end && moved_[i + kFieldAhead].onto >= 0) {
         __builtin_prefetch(squared + moved_[i + kFieldAhead].onto);
         __builtin_prefetch(nearest + moved_[i + kFieldAhead].onto);
       }
-      if (i + kEdgeAhead < n && moved_[i + kEdgeAhead].onto >= 0 && nearest[moved_[i + kEdgeAhead].onto] >= 0)
+      if (i + kEdgeAhead < end && moved_[i + kEdgeAhead].onto >= 0 && nearest[moved_[i + kEdgeAhead].onto] >= 0)
         __builtin_prefetch(&edges[static_cast<std::size_t>(nearest[moved_[i + kEdgeAhead].onto])]);
       Moved& m = moved_[i];
       if (m.onto < 0) continue;
@@ -719,7 +728,7 @@ void Detector::land_previous_edges(const Eigen::Isometry3d& T, const std::vector
       if (j < 0 || !gradients_agree(previous_[i].gx, previous_[i].gy, edges[j].gx, edges[j].gy, cos_max)) continue;
       m.onto = j;
     }
-  }
+  });
 }
 
 // Forward motion gives one frame little parallax: the temporal search looks a
@@ -778,8 +787,9 @@ void Detector::remember(const StereoInput& frame, const std::vector<DetectedEdge
                         const Eigen::Isometry3d& T_new_start, const Step& step) {
   const int n = static_cast<int>(edges.size());
   previous_.resize(edges.size());
-#pragma omp parallel for schedule(static) if (glue_threads_)
-  for (int i = 0; i < n; ++i) previous_[i] = edges[i];
+  for_each_range(glue_threads_, n, 0, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) previous_[i] = edges[i];
+  });
   const std::size_t keep = std::max({1, mode_.temporal_frames, mode_.temporal_long_frames});
   PastFrame now;
   if (past_.size() >= keep) {  // recycle the oldest list's buffer

@@ -19,6 +19,7 @@
 #include "host/estimation/gyro_bias.hpp"
 #include "host/estimation/motion_prior.hpp"
 #include "host/estimation/tracker.hpp"
+#include "host/loop_threads.hpp"
 #include "host/pipeline/backends.hpp"
 #include "host/pipeline/labelling.hpp"
 #include "host/pipeline/sonar_alarm.hpp"
@@ -281,9 +282,9 @@ class Detector {
   RectifiedGeometry geometry_;
   std::unique_ptr<Backend> backend_;
   // The host's per-edge glue (requests, filter updates) over OpenMP's threads,
-  // unless the backend has threads of its own on these cores (PoCL): OpenMP's
-  // waiting threads would spin against them.
-  bool glue_threads_;
+  // or OpenCV's when the backend has threads of its own on these cores
+  // (PoCL): OpenMP's waiting threads would spin against them.
+  LoopThreads glue_threads_;
   // The maps' mask and index stay on the backend's device: the detector
   // reads only their lists, and the backend searches and transforms its own copies.
   bool pixels_on_device_;
