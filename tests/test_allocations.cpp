@@ -108,5 +108,5 @@ TEST(Allocations, DetectorAllocatesAlmostNothingPerFrameOnceWarm) {
   // components) and OpenMP's; none scales with the edges. Each frame here
   // has thousands of edges.
   std::cout << "allocations per warm frame: " << warm / 6.0 << " (" << edges / 6 << " edges a frame)\n";
-  EXPECT_LT(warm / 6.0, 10.0);  // 4-5 here: a regression guard, not a target
+  EXPECT_LT(warm / 6.0, 10.0);  // 8 here: a regression guard, not a target
 }
