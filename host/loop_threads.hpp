@@ -17,8 +17,9 @@ enum class LoopThreads {
 
 // body(begin, end) over [0, n), each range non-empty: in pieces of `grain`
 // items taken in turn by the threads (for items of uneven cost), or with
-// grain 0 in one even share a thread; the caller alone takes [0, n) at once. The body is called through a pointer, not a std::function,
-// which would allocate at every loop.
+// grain 0 in one even share a thread; the caller alone takes [0, n) at
+// once. The body is called through a pointer: a std::function would
+// allocate at every loop.
 using RangeCall = void (*)(const void* body, int begin, int end);
 void for_each_range(LoopThreads threads, int n, int grain, RangeCall call, const void* body);
 template <class Body>

@@ -113,10 +113,11 @@ TEST(Tracker, ThePoseDoesNotDependOnTheCores) {
     for (LoopThreads where : {LoopThreads::openmp, LoopThreads::opencv}) {
       cv::setNumThreads(threads);
       const TrackResult r = track(s.current, s.next, s.field, geometry(), prior, {}, where);
-      EXPECT_TRUE(r.T_new_current.matrix() == serial.T_new_current.matrix()) << threads << " threads";
-      EXPECT_TRUE(r.covariance == serial.covariance) << threads << " threads";
-      EXPECT_EQ(r.matches, serial.matches);
-      EXPECT_EQ(r.iterations, serial.iterations);
+      const char* pool = where == LoopThreads::openmp ? " threads of OpenMP" : " threads of OpenCV";
+      EXPECT_TRUE(r.T_new_current.matrix() == serial.T_new_current.matrix()) << threads << pool;
+      EXPECT_TRUE(r.covariance == serial.covariance) << threads << pool;
+      EXPECT_EQ(r.matches, serial.matches) << threads << pool;
+      EXPECT_EQ(r.iterations, serial.iterations) << threads << pool;
     }
   }
   cv::setNumThreads(-1);
